@@ -1,0 +1,28 @@
+cmake_minimum_required(VERSION 3.25)
+project(fingerbench VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(FINGERBENCH_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(FINGERBENCH_WERROR "Treat warnings as errors" OFF)
+include(cmake/Warnings.cmake)
+include(cmake/Dependencies.cmake)
+include(cmake/Module.cmake)
+
+enable_testing()
+include(GoogleTest)
+
+add_subdirectory(core)
+add_subdirectory(io)
+add_subdirectory(objects)
+add_subdirectory(sim)
+add_subdirectory(hw)
+add_subdirectory(bench)
+add_subdirectory(results)
+add_subdirectory(tests)

@@ -1,0 +1,55 @@
+#pragma once
+// One trial of the paper's procedure in simulation: build a fresh world from a scenario, close the
+// hand to form the grasp, lift, run the planner's trajectory through a policy at the tactile rate,
+// hold; judge the outcome from physics ground truth. Sweeps are many of these.
+#include <array>
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "fingerbench/core/events.hpp"
+#include "fingerbench/core/types.hpp"
+
+namespace fingerbench::sim {
+
+enum class TrialOutcome { Completed, WeakContactStop, PressureChangeStop, Dropped, Timeout };
+const char* to_string(TrialOutcome o);  // "completed", "weak_contact_stop", ...
+
+struct TrialMetrics {
+  double goal_error_mm = 0.0;  // object position error at the end vs the desired final pose
+  double slip_mm = 0.0;        // object motion relative to the fingertips over the task
+  std::array<int, core::kFingerCount> contact_breaks{};
+  std::array<int, core::kFingerCount> readjustments{};
+  core::FingerValues min_pressure_kpa{};
+  core::FingerValues max_pressure_kpa{};
+};
+
+// One row of the 30 Hz series.
+struct SeriesSample {
+  double time_s = 0.0;
+  core::MotorCounts counts{};
+  core::FingerValues max_pressure_kpa{};
+  std::array<double, 7> object_pose{};  // x y z (m) qw qx qy qz, world frame
+  std::string phase;                    // "close", "lift", "task", "hold"
+};
+
+struct TrialResult {
+  std::string scenario;
+  std::string object;
+  std::string policy;
+  std::uint64_t seed = 0;
+  nlohmann::json params;  // every parameter in force, physics settings, versions
+  TrialOutcome outcome = TrialOutcome::Timeout;
+  int stop_finger = 0;    // 1..3, 0 = none (null in JSON)
+  TrialMetrics metrics;
+  double sim_time_s = 0.0;
+  double wall_time_s = 0.0;
+  double physics_wall_s = 0.0;  // wall time spent inside Bullet's stepSimulation
+  std::vector<SeriesSample> series;      // filled when requested
+  std::vector<core::Event> events;       // every decision event
+};
+
+nlohmann::json summary_json(const TrialResult& r);  // the summary.json document

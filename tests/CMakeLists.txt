@@ -1,0 +1,15 @@
+# One GoogleTest executable per module folder: tests/<module>/*.cpp -> test_<module>, linked
+# against that module's library only, so a module's tests build without the modules above it.
+foreach(module core io objects sim hw bench)
+  file(GLOB sources CONFIGURE_DEPENDS ${module}/*.cpp)
+  if(sources)
+    add_executable(test_${module} ${sources})
+    target_link_libraries(test_${module} PRIVATE fb_${module} GTest::gtest GTest::gtest_main
+                          fingerbench_options)
+    target_compile_definitions(test_${module} PRIVATE
+      FINGERBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+      FINGERBENCH_BINARY_DIR="${PROJECT_BINARY_DIR}")
+    gtest_discover_tests(test_${module} WORKING_DIRECTORY ${PROJECT_BINARY_DIR}
+                         PROPERTIES LABELS ${module} DISCOVERY_TIMEOUT 60)
+  endif()
+endforeach()
