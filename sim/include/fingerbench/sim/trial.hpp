@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -53,3 +54,15 @@ struct TrialResult {
 };
 
 nlohmann::json summary_json(const TrialResult& r);  // the summary.json document
+
+// What a sweep (or the CLI) asks for: a scenario by name (scenarios/NAME.yaml) or path, `--set`
+// overrides applied in order (keys such as "object.mass", "policy", "sensor.noise_std_kpa"), a seed.
+struct TrialRequest {
+  std::string scenario;
+  std::vector<std::pair<std::string, std::string>> overrides;
+  std::uint64_t seed = 0;
+  bool record_series = false;
+};
+
+// Runs one trial in a fresh world. Throws (with file, line, key) on an invalid scenario.
+TrialResult run_trial(const TrialRequest& request);
