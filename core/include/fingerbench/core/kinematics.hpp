@@ -3,7 +3,8 @@
 // and forward kinematics of every link, fingertip and tactile pad. This is the single geometric
 // model of the hand: the simulator builds its multibody from it and the planner plans with it.
 //
-// Frames (Barrett's modified D-H, Craig convention, T = RotX(alpha) TransX(a) RotZ(theta) TransZ(d)):
+// Frames (Barrett's modified D-H, Craig convention, T = RotX(alpha) TransX(a) RotZ(theta)
+// TransZ(d)):
 //  * palm frame: origin at the palm base, z out of the palm towards the object; F3 sits on +y,
 //    F1 at x = -Aw and F2 at x = +Aw; at spread 0, F1 and F2 point along -y, opposite F3.
 //  * link frames (Proximal, Distal): origin on the link's joint axis, x along the link towards
@@ -21,12 +22,12 @@
 
 namespace fingerbench::core::kinematics {
 
-inline constexpr double kCountsPerRev = 4096.0;     // CTS on hand pucks
-inline constexpr double kProximalRatio = 125.0;      // motor : proximal joint
+inline constexpr double kCountsPerRev = 4096.0;        // CTS on hand pucks
+inline constexpr double kProximalRatio = 125.0;        // motor : proximal joint
 inline constexpr double kDistalRelativeRatio = 375.0;  // motor : distal relative to proximal
-inline constexpr double kSpreadRatio = 17.5;         // motor : spread
-inline constexpr double kProximalMaxRad = 2.44346;   // 140 deg = 199 111 counts
-inline constexpr double kDistalMaxRad = 0.837758;    // 48 deg
+inline constexpr double kSpreadRatio = 17.5;           // motor : spread
+inline constexpr double kProximalMaxRad = 2.44346;     // 140 deg = 199 111 counts
+inline constexpr double kDistalMaxRad = 0.837758;      // 48 deg
 inline constexpr double kSpreadMaxRad = 3.14159265358979323846;
 
 double proximal_rad(std::int32_t counts);
@@ -50,18 +51,18 @@ MotorCounts motor_counts(const JointAngles& joints);
 // Dimensions in metres; the values cited in the fact sheet (section 1.5). Link cross-sections and
 // the palm surface height are our estimates from the JHU model (uncertain, see the fact sheet 7).
 struct HandGeometry {
-  double aw_m = 0.025;   // palm centre to F1/F2 spread axis
-  double a1_m = 0.050;   // spread axis to proximal axis
-  double a2_m = 0.070;   // proximal link
-  double a3_m = 0.050;   // distal link, joint to tip
-  double d3_m = 0.0095;  // tip offset along the distal joint axis
-  double dw_m = 0.0754;  // palm base to the plane of the proximal axes
-  double phi2_rad = 0.0429351;  // 2.46 deg
-  double phi3_rad = 0.733038;   // 42 deg (sources give 39.5..45 deg; see the fact sheet 6.3)
-  double palm_surface_z_m = 0.060;   // estimate
+  double aw_m = 0.025;                // palm centre to F1/F2 spread axis
+  double a1_m = 0.050;                // spread axis to proximal axis
+  double a2_m = 0.070;                // proximal link
+  double a3_m = 0.050;                // distal link, joint to tip
+  double d3_m = 0.0095;               // tip offset along the distal joint axis
+  double dw_m = 0.0754;               // palm base to the plane of the proximal axes
+  double phi2_rad = 0.0429351;        // 2.46 deg
+  double phi3_rad = 0.733038;         // 42 deg (sources give 39.5..45 deg; see the fact sheet 6.3)
+  double palm_surface_z_m = 0.060;    // estimate
   double palm_half_extent_m = 0.045;  // palm modelled as a disc/box of this half size, estimate
-  double link_width_m = 0.024;            // across the link (along its joint axis)
-  double proximal_thickness_m = 0.020;    // along the link's y
+  double link_width_m = 0.024;        // across the link (along its joint axis)
+  double proximal_thickness_m = 0.020;  // along the link's y
   double distal_thickness_m = 0.016;
 };
 

@@ -43,8 +43,8 @@ class PaperPolicy final : public Policy {
   Thresholds thresholds_;
   PaperOptions options_;
   Phase phase_ = Phase::Start;
-  int finger_ = 0;                                   // finger under check, 0-based
-  std::array<int, kFingerCount> increments_{};       // spent in the current planner step
+  int finger_ = 0;                              // finger under check, 0-based
+  std::array<int, kFingerCount> increments_{};  // spent in the current planner step
   FingerValues previous_kpa_{};
   std::array<bool, kFingerCount> has_previous_{};
 };

@@ -15,23 +15,23 @@ namespace fingerbench::core {
 
 struct Observation {
   double time_s = 0.0;
-  std::uint64_t seq = 0;                 // tactile frame sequence number
-  FingerValues finger_max_kpa{};         // per-finger maximum pressure of this frame
-  const TactileFrame* frame = nullptr;   // the full frame (centroid-based policies)
+  std::uint64_t seq = 0;                // tactile frame sequence number
+  FingerValues finger_max_kpa{};        // per-finger maximum pressure of this frame
+  const TactileFrame* frame = nullptr;  // the full frame (centroid-based policies)
   const TactileLayout* layout = nullptr;
   MotorCounts positions{};
-  FingerValues torque_limit_nm{};        // current torque limit per finger
-  std::size_t waypoints_done = 0;        // waypoints already commanded
+  FingerValues torque_limit_nm{};  // current torque limit per finger
+  std::size_t waypoints_done = 0;  // waypoints already commanded
   std::size_t waypoint_count = 0;
 };
 
 enum class Verdict : std::uint8_t { Continue, Completed, WeakContact, PressureChange };
 
 struct Command {
-  bool advance = false;             // command the next planner waypoint
-  FingerValues torque_delta_nm{};   // change of each finger's torque limit this frame
+  bool advance = false;            // command the next planner waypoint
+  FingerValues torque_delta_nm{};  // change of each finger's torque limit this frame
   Verdict verdict = Verdict::Continue;
-  int stop_finger = 0;              // 1..3 for WeakContact / PressureChange
+  int stop_finger = 0;  // 1..3 for WeakContact / PressureChange
 };
 
 class Policy {

@@ -15,10 +15,10 @@ namespace fingerbench::core {
 enum class PadSite : std::uint8_t { Inner, Outer, Fingertip, Palm };
 
 struct PadSpec {
-  std::string name;        // e.g. "F1-inner"
-  int finger = 0;          // 1..3, or 0 for the palm
+  std::string name;  // e.g. "F1-inner"
+  int finger = 0;    // 1..3, or 0 for the palm
   PadSite site = PadSite::Inner;
-  int rows = 0;            // tactel grid (rows along the link, cols across); rows*cols = count
+  int rows = 0;  // tactel grid (rows along the link, cols across); rows*cols = count
   int cols = 0;
   double tactel_area_mm2 = 0.0;
   int tactel_count() const { return rows * cols; }
@@ -79,6 +79,7 @@ double clamp_pressure(double kpa, const SensorRange& range = {});
 double quantise_pressure(double kpa, const SensorRange& range = {});
 
 // Maximum pressure over all tactels of each finger's pads (paper section 3). Palm excluded.
-FingerValues finger_max_pressure(const TactileLayout& layout, std::span<const double> pressures_kpa);
+FingerValues finger_max_pressure(const TactileLayout& layout,
+                                 std::span<const double> pressures_kpa);
 
 }  // namespace fingerbench::core

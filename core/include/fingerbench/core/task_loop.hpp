@@ -30,10 +30,10 @@ const char* to_string(TaskEnd e);
 
 struct TaskOutcome {
   TaskEnd end = TaskEnd::Running;
-  int finger = 0;                       // finger that stopped the task (1..3), else 0
-  double time_s = 0.0;                  // when it ended
-  FingerValues pressures_kpa{};         // per-finger maximum pressure in the final frame
-  FaultStatus fault{};                  // the hand's fault when end == Fault
+  int finger = 0;                // finger that stopped the task (1..3), else 0
+  double time_s = 0.0;           // when it ended
+  FingerValues pressures_kpa{};  // per-finger maximum pressure in the final frame
+  FaultStatus fault{};           // the hand's fault when end == Fault
   std::size_t waypoints_done = 0;
   std::uint64_t ticks = 0;
   std::array<std::uint32_t, kFingerCount> readjustments{};  // torque increments per finger

@@ -17,8 +17,8 @@ struct FingerThresholds {
 
 struct Thresholds {
   std::array<FingerThresholds, kFingerCount> finger{};
-  int max_readjustments = 10;          // torque increments per finger per planner step
-  double torque_increment_nm = 0.02;   // raise of the finger's torque limit per increment
+  int max_readjustments = 10;         // torque increments per finger per planner step
+  double torque_increment_nm = 0.02;  // raise of the finger's torque limit per increment
   // A finger whose maximum pressure is below this floor is "not in contact" and is skipped, as
   // the paper checks only contacting fingers. Must be below every safety threshold.
   double contact_floor_kpa = 1.0;

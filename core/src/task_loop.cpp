@@ -1,0 +1,101 @@
+#include "fingerbench/core/task_loop.hpp"
+
+#include <stdexcept>
+
+namespace fingerbench::core {
+
+TaskLoop::TaskLoop(Hand& hand, Policy& policy, std::span<const MotorCounts> trajectory,
+                   EventSink& events, const TaskConfig& config)
+    : hand_(hand), policy_(policy), trajectory_(trajectory), events_(events), config_(config) {
+  if (!(config_.tactile_rate_hz > 0.0))
+    throw std::invalid_argument("task: tactile_rate_hz must be > 0");
+  if (!(config_.timeout_s > 0.0)) throw std::invalid_argument("task: timeout_s must be > 0");
+  period_s_ = 1.0 / config_.tactile_rate_hz;
+}
+
+Observation TaskLoop::observe(double now_s) {
+  const TactileFrame& frame = hand_.tactile();
+  const TactileLayout& layout = hand_.tactile_layout();
+  Observation obs;
+  obs.time_s = now_s;
+  obs.seq = frame.seq;
+  obs.frame = &frame;
+  obs.layout = &layout;
+  obs.finger_max_kpa = finger_max_pressure(layout, frame.pressures_kpa);
+  obs.positions = hand_.positions();
+  for (int f = 1; f <= kFingerCount; ++f)
+    obs.torque_limit_nm[static_cast<std::size_t>(f - 1)] = hand_.torque_limit(f);
+  obs.waypoints_done = outcome_.waypoints_done;
+  obs.waypoint_count = trajectory_.size();
+  return obs;
+}
+
+void TaskLoop::start(double t0_s) {
+  outcome_ = TaskOutcome{};
+  start_s_ = t0_s;
+  next_tick_s_ = t0_s;
+  tick_index_ = 0;
+  policy_.reset(observe(t0_s));
+}
+
+void TaskLoop::finish(TaskEnd end, int finger, double now_s, const FingerValues& p) {
+  outcome_.end = end;
+  outcome_.finger = finger;
+  outcome_.time_s = now_s;
+  outcome_.pressures_kpa = p;
+  hand_.make_safe();
+}
+
+bool TaskLoop::tick(double now_s) {
+  if (finished()) return false;
+  if (const FaultStatus fault = hand_.fault()) {
+    outcome_.fault = fault;
+    finish(TaskEnd::Fault, 0, now_s, outcome_.pressures_kpa);
+    return false;
+  }
+  const Observation obs = observe(now_s);
+  if (now_s - start_s_ >= config_.timeout_s) {
+    finish(TaskEnd::Timeout, 0, now_s, obs.finger_max_kpa);
+    return false;
+  }
+  const Command cmd = policy_.tick(obs, events_);
+  for (int f = 0; f < kFingerCount; ++f) {
+    const double delta = cmd.torque_delta_nm[static_cast<std::size_t>(f)];
+    if (delta == 0.0) continue;
+    hand_.increment_torque(f + 1, delta);
+    if (delta > 0.0) ++outcome_.readjustments[static_cast<std::size_t>(f)];
+  }
+  if (cmd.advance && outcome_.waypoints_done < trajectory_.size()) {
+    hand_.command_positions(trajectory_[outcome_.waypoints_done]);
+    ++outcome_.waypoints_done;
+  }
+  ++tick_index_;
+  outcome_.ticks = tick_index_;
+  outcome_.pressures_kpa = obs.finger_max_kpa;
+  next_tick_s_ = start_s_ + static_cast<double>(tick_index_) * period_s_;
+  switch (cmd.verdict) {
+    case Verdict::Continue:
+      return true;
+    case Verdict::Completed:
+      finish(TaskEnd::Completed, 0, now_s, obs.finger_max_kpa);
+      break;
+    case Verdict::WeakContact:
+      finish(TaskEnd::WeakContactStop, cmd.stop_finger, now_s, obs.finger_max_kpa);
+      break;
+    case Verdict::PressureChange:
+      finish(TaskEnd::PressureChangeStop, cmd.stop_finger, now_s, obs.finger_max_kpa);
+      break;
+  }
+  return false;
+}
+
+TaskOutcome run_task(Hand& hand, Clock& clock, Policy& policy,
+                     std::span<const MotorCounts> trajectory, EventSink& events,
+                     const TaskConfig& config) {
+  TaskLoop loop(hand, policy, trajectory, events, config);
+  loop.start(clock.now_s());
+  while (loop.tick(clock.now_s())) clock.sleep_until(loop.next_tick_s());
+  return loop.outcome();
+}
+
+}  // namespace fingerbench::core
