@@ -26,6 +26,13 @@ void PaperPolicy::reset(const Observation& initial) {
   }
 }
 
+void PaperPolicy::retune(const Thresholds& thresholds, const Observation& now) {
+  thresholds_ = thresholds;
+  reset(now);
+  // Resume checking (not advancing): the interrupted planner step is verified again.
+  phase_ = Phase::Checking;
+}
+
 Event PaperPolicy::make_event(const Observation& obs, int finger, Action a, Reason r,
                               double value) const {
   Event e;

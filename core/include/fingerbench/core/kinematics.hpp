@@ -55,7 +55,7 @@ struct HandGeometry {
   double a1_m = 0.050;                // spread axis to proximal axis
   double a2_m = 0.070;                // proximal link
   double a3_m = 0.050;                // distal link, joint to tip
-  double d3_m = 0.0095;               // tip offset along the distal joint axis
+  double d3_m = 0.0095;               // tip offset, along the distal +y (tip row alpha -pi/2)
   double dw_m = 0.0754;               // palm base to the plane of the proximal axes
   double phi2_rad = 0.0429351;        // 2.46 deg
   double phi3_rad = 0.733038;         // 42 deg (sources give 39.5..45 deg; see the fact sheet 6.3)

@@ -35,6 +35,9 @@ class PaperPolicy final : public Policy {
   Command tick(const Observation& obs, EventSink& events) override;
 
   const Thresholds& thresholds() const { return thresholds_; }
+  // New thresholds for the rest of the task (already validated by the caller); the next tick
+  // starts a fresh check of every finger from the current frame. Does not allocate.
+  void retune(const Thresholds& thresholds, const Observation& now);
 
  private:
   enum class Phase : std::uint8_t { Start, Checking, Done };

@@ -4,6 +4,7 @@
 #include <span>
 #include <string_view>
 
+#include "fingerbench/core/baseline_policies.hpp"
 #include "fingerbench/core/policy.hpp"
 #include "fingerbench/core/thresholds.hpp"
 
@@ -17,6 +18,7 @@ struct PolicyInfo {
 // Every registered policy with a one-line description.
 std::span<const PolicyInfo> policy_catalogue();
 // Throws std::invalid_argument naming the unknown policy and listing the known ones.
-std::unique_ptr<Policy> make_policy(std::string_view name, const Thresholds& thresholds);
+std::unique_ptr<Policy> make_policy(std::string_view name, const Thresholds& thresholds,
+                                    const PolicyParams& params = {});
 
 }  // namespace fingerbench::core
