@@ -4,6 +4,10 @@ add_library(fingerbench_options INTERFACE)
 target_compile_options(fingerbench_options INTERFACE
   -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion -Wnon-virtual-dtor
   -Wold-style-cast -Woverloaded-virtual -Wnull-dereference -Wimplicit-fallthrough)
+# GCC 12 reports false -Wrestrict positives on std::string operator+ at -O2 (GCC bug 105329).
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  target_compile_options(fingerbench_options INTERFACE -Wno-restrict)
+endif()
 if(FINGERBENCH_WERROR)
   target_compile_options(fingerbench_options INTERFACE -Werror)
 endif()

@@ -1,1 +1,88 @@
-int main() { return 0; }
+// fingerbench: one executable, one subcommand per task. See commands.hpp to add one.
+#include <cstring>
+#include <exception>
+#include <iostream>
+#include <span>
+#include <string>
+#include <string_view>
+
+#include "args.hpp"
+#include "commands.hpp"
+
+namespace {
+
+using namespace fingerbench::cli;
+
+struct Subcommand {
+  std::string_view name;
+  std::string_view summary;
+  int (*run)(int argc, char** argv);
+};
+
+// One row per subcommand, in the order --help lists them.
+constexpr Subcommand kSubcommands[] = {
+    {"replay", "feed a recorded tactile log through a policy and print its decisions", run_replay},
+};
+
+void print_help(std::ostream& out) {
+  out << "usage: fingerbench <subcommand> [arguments]   (fingerbench <subcommand> --help)\n\n"
+         "A benchmarking framework for tactile grasp-maintenance algorithms on the\n"
+         "Barrett BH8-280 hand.\n\nsubcommands:\n";
+  std::size_t width = 0;
+  for (const Subcommand& s : kSubcommands) width = std::max(width, s.name.size());
+  for (const Subcommand& s : kSubcommands)
+    out << "  " << s.name << std::string(width + 2 - s.name.size(), ' ') << s.summary << '\n';
+  out << "\noptions:\n  -h, --help  show this help\n  --version   print the version\n";
+}
+
+int dispatch(int argc, char** argv) {
+  if (argc < 2) {
+    print_help(std::cerr);
+    return 2;
+  }
+  const std::string_view first(argv[1]);
+  if (first == "--help" || first == "-h" || first == "help") {
+    print_help(std::cout);
+    return 0;
+  }
+  if (first == "--version") {
+    std::cout << "fingerbench " << FINGERBENCH_VERSION << '\n';
+    return 0;
+  }
+  for (const Subcommand& s : kSubcommands) {
+    if (s.name != first) continue;
+    try {
+      return s.run(argc - 1, argv + 1);
+    } catch (const HelpRequested& h) {
+      std::cout << h.usage;
+      return 0;
+    } catch (const UsageError& e) {
+      std::cerr << e.what() << '\n';
+      return 2;
+    }
+  }
+  std::cerr << "fingerbench: unknown subcommand '" << first << "' (see fingerbench --help)\n";
+  return 2;
+}
+
+// Keeps a message to one line on stderr, as the CLI promises.
+std::string one_line(std::string_view s) {
+  std::string out(s);
+  for (char& c : out)
+    if (c == '\n' || c == '\r') c = ' ';
+  return out;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    return dispatch(argc, argv);
+  } catch (const std::exception& e) {
+    std::cerr << "fingerbench: error: " << one_line(e.what()) << '\n';
+    return 1;
+  } catch (...) {
+    std::cerr << "fingerbench: error: unknown exception\n";
+    return 1;
+  }
+}

@@ -48,9 +48,9 @@ std::string threshold_error(const Thresholds& t) {
       return (Message() << finger << "change_kpa = " << ft.change_kpa
                         << " must be > 0 (a zero change threshold stops on any noise)")
           .str();
-    if (t.contact_floor_kpa > ft.safety_kpa && ft.safety_kpa > 0.0)
-      return (Message() << "contact_floor_kpa = " << t.contact_floor_kpa << " exceeds " << finger
-                        << "safety_kpa = " << ft.safety_kpa
+    if (t.contact_floor_kpa >= ft.safety_kpa && ft.safety_kpa > 0.0)
+      return (Message() << "contact_floor_kpa = " << t.contact_floor_kpa << " is not below "
+                        << finger << "safety_kpa = " << ft.safety_kpa
                         << " (a weak contact would be taken for no contact)")
           .str();
   }

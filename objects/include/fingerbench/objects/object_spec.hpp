@@ -1,7 +1,8 @@
 #pragma once
 // An object of the catalogue as plain data: its collision geometry as primitives in the object
 // frame, mass properties, surface properties and optional loose inner masses. Loaded from
-// objects/data/NAME.yaml by catalogue.hpp; used by sim/ (bodies), the tactile model and the planner.
+// objects/data/NAME.yaml by catalogue.hpp; used by sim/ (bodies), the tactile model and the
+// planner.
 #include <string>
 #include <vector>
 
@@ -35,19 +36,26 @@ struct InnerMass {
 struct ObjectSpec {
   std::string name;
   std::string description;
-  std::string source_file;           // where it was loaded from (for errors and provenance)
-  std::vector<Primitive> shapes;     // the rigid shell; a hollow object is expanded into plates
+  std::string source_file;        // where it was loaded from (for errors and provenance)
+  std::vector<Primitive> shapes;  // the rigid shell; a hollow object is expanded into plates
   bool hollow = false;
-  double mass_kg = 0.0;              // of the shell, inner masses excluded
-  Eigen::Vector3d com_m = Eigen::Vector3d::Zero();            // object frame
+  double wall_thickness_m = 0.0;  // hollow only
+  Primitive cavity;      // hollow only: the empty inside (the outer shape shrunk by the wall)
+  double mass_kg = 0.0;  // of the shell, inner masses excluded
+  Eigen::Vector3d com_m = Eigen::Vector3d::Zero();              // object frame
   Eigen::Vector3d inertia_diag_kgm2 = Eigen::Vector3d::Zero();  // principal, about the COM
-  double friction = 0.5;             // lateral Coulomb coefficient against the finger pads
+  // Columns: the principal axes in the object frame (rotation principal -> object). Identity
+  // unless the compound is asymmetric enough to have products of inertia (e.g. a tilted part).
+  Eigen::Matrix3d inertia_axes = Eigen::Matrix3d::Identity();
+  double friction = 0.5;  // lateral Coulomb coefficient against the finger pads
   double rolling_friction = 0.0;
   double spinning_friction = 0.0;
   double restitution = 0.0;
   std::vector<InnerMass> inner_masses;
   // Nominal geometry the planner believes in (same as shapes unless a size error is applied).
-  double total_mass_kg() const;
+  // For a hollow object: the unexpanded outer box or cylinder (exact for FCL), not the plates.
+  std::vector<Primitive> outer_shapes;
+  double total_mass_kg() const;  // shell + inner masses
 };
 
 }  // namespace fingerbench::objects

@@ -66,3 +66,5 @@ struct TrialRequest {
 
 // Runs one trial in a fresh world. Throws (with file, line, key) on an invalid scenario.
 TrialResult run_trial(const TrialRequest& request);
+
+}  // namespace fingerbench::sim

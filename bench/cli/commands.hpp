@@ -1,0 +1,14 @@
+#pragma once
+// The fingerbench subcommands. Each takes its own argv, whose argv[0] is the subcommand's name,
+// parses it with ArgParser (args.hpp) and returns the process exit code. Throwing is fine: main()
+// turns UsageError into exit 2, HelpRequested into the usage on stdout and exit 0, and any other
+// exception into one line on stderr and exit 1.
+//
+// To add a subcommand: declare run_<name> here, define it in cmd_<name>.cpp, and add one row to
+// the table in main.cpp.
+
+namespace fingerbench::cli {
+
+int run_replay(int argc, char** argv);
+
+}  // namespace fingerbench::cli

@@ -1,0 +1,23 @@
+#pragma once
+// Where and with what a sweep ran, for the experiments table: enough to tell whether two result
+// databases are comparable.
+#include <string>
+
+namespace fingerbench::bench {
+
+struct Provenance {
+  std::string git_revision;  // `git rev-parse HEAD` of the source tree, "+dirty" if modified;
+                             // "unknown" when git or the tree is unavailable
+  std::string host;
+  std::string cpu_model;     // "model name" of /proc/cpuinfo
+  std::string compiler;      // __VERSION__ of the compiler that built fingerbench
+  std::string bullet_version;
+  std::string fingerbench_version;
+};
+
+Provenance collect_provenance();
+
+// Now, as ISO 8601 UTC with milliseconds ("2024-05-01T12:34:56.789Z").
+std::string utc_timestamp();
+
+}  // namespace fingerbench::bench

@@ -1,0 +1,75 @@
+#pragma once
+// The results database (SQLite, schema in results/README.md): one experiments row per sweep run
+// (provenance, shard, start/end), one trials row per trial keyed by its index in the plan, every
+// override in trial_params, and optional per-trial series and events. Used from one thread: the
+// sweep's writer. WAL journal with synchronous=NORMAL: every committed transaction survives a
+// crash or kill -9 of the process.
+#include <cstdint>
+#include <filesystem>
+#include <span>
+#include <string>
+#include <unordered_set>
+#include <vector>
+
+#include "fingerbench/bench/provenance.hpp"
+#include "fingerbench/bench/sqlite.hpp"
+#include "fingerbench/bench/sweep_plan.hpp"
+#include "fingerbench/sim/trial.hpp"
+
+namespace fingerbench::bench {
+
+inline constexpr int kSchemaVersion = 1;
+
+// What identifies the sweep a database belongs to; shards and resumed runs of one sweep share it.
+struct PlanIdentity {
+  std::string name;
+  std::string plan_hash;
+  std::int64_t plan_trials = 0;
+  std::vector<std::string> swept_keys;
+};
+PlanIdentity identity_of(const SweepPlan& plan);
+
+struct ExperimentRecord {
+  std::string sweep_file;  // as given on the command line
+  std::string sweep_text;  // the file's full text
+  Shard shard;
+  int jobs = 1;
+  Provenance provenance;
+};
+
+struct TrialRecord {
+  const PlannedTrial* planned = nullptr;
+  sim::TrialResult result;
+};
+
+class ResultsStore {
+ public:
+  // Creates a new database for a plan. The schema and identity are written to a temporary file
+  // that is renamed into place, so a failure leaves no file. Throws if `path` exists.
+  static ResultsStore create(const std::filesystem::path& path, const PlanIdentity& identity);
+  // Opens an existing results database to append to; throws if it is not one, or if `expected`
+  // is given and the database belongs to another plan.
+  static ResultsStore open(const std::filesystem::path& path,
+                           const PlanIdentity* expected = nullptr);
+
+  PlanIdentity identity() const;
+  std::int64_t begin_experiment(const ExperimentRecord& record);
+  // status: "completed", "interrupted" or "failed".
+  void end_experiment(std::int64_t experiment_id, const std::string& status);
+  // Ids of the trials already stored (what --resume skips).
+  std::unordered_set<std::string> stored_trial_ids() const;
+  std::int64_t trial_count() const;
+  // Writes the trials in one transaction.
+  void write_trials(std::int64_t experiment_id, std::span<const TrialRecord> trials);
+
+  Database& database() { return db_; }
+
+ private:
+  explicit ResultsStore(Database db);
+  Database db_;
+};
+
+// Creates the tables of schema version kSchemaVersion in an empty database.
+void create_schema(Database& db);
+
+}  // namespace fingerbench::bench

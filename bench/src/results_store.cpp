@@ -1,0 +1,306 @@
+#include "fingerbench/bench/results_store.hpp"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <set>
+
+#include "fingerbench/core/events.hpp"
+
+namespace fingerbench::bench {
+namespace {
+
+// Schema version 1; documented in results/README.md. Keep both in step.
+constexpr const char* kSchema = R"sql(
+CREATE TABLE meta (
+  key TEXT PRIMARY KEY,
+  value TEXT NOT NULL
+);
+CREATE TABLE swept_keys (
+  position INTEGER PRIMARY KEY,
+  key TEXT NOT NULL UNIQUE
+);
+CREATE TABLE experiments (
+  id INTEGER PRIMARY KEY,
+  sweep_file TEXT NOT NULL,
+  sweep_text TEXT NOT NULL,
+  shard_index INTEGER NOT NULL,
+  shard_count INTEGER NOT NULL,
+  jobs INTEGER NOT NULL,
+  git_revision TEXT NOT NULL,
+  host TEXT NOT NULL,
+  cpu_model TEXT NOT NULL,
+  compiler TEXT NOT NULL,
+  bullet_version TEXT NOT NULL,
+  fingerbench_version TEXT NOT NULL,
+  started_at TEXT NOT NULL,
+  finished_at TEXT,
+  status TEXT NOT NULL
+);
+CREATE TABLE trials (
+  trial_index INTEGER PRIMARY KEY,
+  trial_id TEXT NOT NULL UNIQUE,
+  experiment_id INTEGER NOT NULL REFERENCES experiments(id),
+  scenario TEXT NOT NULL,
+  object TEXT NOT NULL,
+  policy TEXT NOT NULL,
+  seed INTEGER NOT NULL,
+  outcome TEXT NOT NULL,
+  stop_finger INTEGER,
+  goal_error_mm REAL,
+  slip_mm REAL,
+  contact_breaks_f1 INTEGER, contact_breaks_f2 INTEGER, contact_breaks_f3 INTEGER,
+  readjustments_f1 INTEGER, readjustments_f2 INTEGER, readjustments_f3 INTEGER,
+  min_pressure_kpa_f1 REAL, min_pressure_kpa_f2 REAL, min_pressure_kpa_f3 REAL,
+  max_pressure_kpa_f1 REAL, max_pressure_kpa_f2 REAL, max_pressure_kpa_f3 REAL,
+  sim_time_s REAL,
+  wall_time_s REAL,
+  physics_wall_s REAL,
+  params_json TEXT NOT NULL
+);
+CREATE TABLE trial_params (
+  trial_index INTEGER NOT NULL REFERENCES trials(trial_index),
+  key TEXT NOT NULL,
+  value TEXT NOT NULL,
+  swept INTEGER NOT NULL,
+  PRIMARY KEY (trial_index, key)
+) WITHOUT ROWID;
+CREATE INDEX trial_params_by_key ON trial_params(key, value);
+CREATE TABLE trial_series (
+  trial_index INTEGER NOT NULL REFERENCES trials(trial_index),
+  sample INTEGER NOT NULL,
+  time_s REAL NOT NULL,
+  phase TEXT NOT NULL,
+  counts_f1 INTEGER, counts_f2 INTEGER, counts_f3 INTEGER, counts_spread INTEGER,
+  max_pressure_kpa_f1 REAL, max_pressure_kpa_f2 REAL, max_pressure_kpa_f3 REAL,
+  x_m REAL, y_m REAL, z_m REAL, qw REAL, qx REAL, qy REAL, qz REAL,
+  PRIMARY KEY (trial_index, sample)
+) WITHOUT ROWID;
+CREATE TABLE trial_events (
+  trial_index INTEGER NOT NULL REFERENCES trials(trial_index),
+  event INTEGER NOT NULL,
+  time_s REAL NOT NULL,
+  frame_seq INTEGER NOT NULL,
+  waypoint INTEGER NOT NULL,
+  finger INTEGER NOT NULL,
+  action TEXT NOT NULL,
+  reason TEXT NOT NULL,
+  pressure_kpa_f1 REAL, pressure_kpa_f2 REAL, pressure_kpa_f3 REAL,
+  value REAL,
+  PRIMARY KEY (trial_index, event)
+) WITHOUT ROWID;
+)sql";
+
+void configure_connection(Database& db) {
+  // WAL + NORMAL: a commit is durable against a crash of the process (kill -9), and writers do
+  // not block readers such as a report run during a sweep.
+  db.exec("PRAGMA journal_mode=WAL; PRAGMA synchronous=NORMAL; PRAGMA foreign_keys=ON;");
+}
+
+std::string meta_value(const Database& db, const std::string& key) {
+  Statement q(db, "SELECT value FROM meta WHERE key = ?");
+  q.bind(1, std::string_view(key));
+  if (!q.step()) {
+    throw SqliteError(db.path().string() + ": not a fingerbench results database (no meta '" +
+                      key + "')");
+  }
+  return q.text(0);
+}
+
+void insert_trial(std::int64_t experiment_id, const TrialRecord& t,
+                  const std::set<std::string>& swept, Statement& trial, Statement& param,
+                  Statement& series, Statement& event) {
+  const auto& p = *t.planned;
+  const auto& r = t.result;
+  const auto& m = r.metrics;
+  const auto index = static_cast<std::int64_t>(p.index);
+  RowBinder row(trial);
+  row.add(index).add(std::string_view(p.id)).add(experiment_id);
+  row.add(std::string_view(r.scenario.empty() ? p.request.scenario : r.scenario));
+  row.add(std::string_view(r.object)).add(std::string_view(r.policy));
+  row.add(static_cast<std::int64_t>(p.request.seed));
+  row.add(std::string_view(sim::to_string(r.outcome)));
+  if (r.stop_finger > 0) {
+    row.add(static_cast<std::int64_t>(r.stop_finger));
+  } else {
+    row.null();
+  }
+  row.add(m.goal_error_mm).add(m.slip_mm);
+  for (const int v : m.contact_breaks) row.add(static_cast<std::int64_t>(v));
+  for (const int v : m.readjustments) row.add(static_cast<std::int64_t>(v));
+  for (const double v : m.min_pressure_kpa) row.add(v);
+  for (const double v : m.max_pressure_kpa) row.add(v);
+  row.add(r.sim_time_s).add(r.wall_time_s).add(r.physics_wall_s);
+  row.add(std::string_view(r.params.is_null() ? std::string("{}") : r.params.dump()));
+  trial.run();
+
+  for (const auto& [key, value] : p.request.overrides) {
+    RowBinder(param).add(index).add(std::string_view(key)).add(std::string_view(value))
+        .add(static_cast<std::int64_t>(swept.count(key)));
+    param.run();
+  }
+  std::int64_t n = 0;
+  for (const auto& s : r.series) {
+    RowBinder sample(series);
+    sample.add(index).add(n++).add(s.time_s).add(std::string_view(s.phase));
+    for (const auto v : s.counts) sample.add(static_cast<std::int64_t>(v));
+    for (const double v : s.max_pressure_kpa) sample.add(v);
+    for (const double v : s.object_pose) sample.add(v);
+    series.run();
+  }
+  n = 0;
+  for (const auto& e : r.events) {
+    RowBinder ev(event);
+    ev.add(index).add(n++).add(e.time_s).add(static_cast<std::int64_t>(e.seq));
+    ev.add(static_cast<std::int64_t>(e.waypoint)).add(static_cast<std::int64_t>(e.finger));
+    ev.add(std::string_view(core::to_string(e.action)));
+    ev.add(std::string_view(core::to_string(e.reason)));
+    for (const double v : e.pressures_kpa) ev.add(v);
+    ev.add(e.value);
+    event.run();
+  }
+}
+
+}  // namespace
+
+PlanIdentity identity_of(const SweepPlan& plan) {
+  return {plan.name, plan.plan_hash, static_cast<std::int64_t>(plan.trials.size()),
+          plan.swept_keys};
+}
+
+void create_schema(Database& db) {
+  Transaction tx(db);
+  db.exec(kSchema);
+  tx.commit();
+}
+
+ResultsStore::ResultsStore(Database db) : db_(std::move(db)) {}
+
+ResultsStore ResultsStore::create(const std::filesystem::path& path, const PlanIdentity& identity) {
+  if (std::filesystem::exists(path)) {
+    throw SqliteError(path.string() + ": already exists (use --resume to continue it, or remove it)");
+  }
+  if (path.has_parent_path()) std::filesystem::create_directories(path.parent_path());
+  const auto temp = path.string() + ".tmp-" + std::to_string(getpid());
+  try {
+    {
+      Database db(temp, Database::Mode::Create);
+      create_schema(db);
+      Transaction tx(db);
+      Statement meta(db, "INSERT INTO meta(key, value) VALUES (?, ?)");
+      const std::pair<const char*, std::string> rows[] = {
+          {"schema_version", std::to_string(kSchemaVersion)},
+          {"name", identity.name},
+          {"plan_hash", identity.plan_hash},
+          {"plan_trials", std::to_string(identity.plan_trials)},
+      };
+      for (const auto& [k, v] : rows) {
+        meta.bind(1, std::string_view(k)).bind(2, std::string_view(v));
+        meta.run();
+      }
+      Statement key(db, "INSERT INTO swept_keys(position, key) VALUES (?, ?)");
+      std::int64_t position = 0;
+      for (const auto& k : identity.swept_keys) {
+        key.bind(1, position++).bind(2, std::string_view(k));
+        key.run();
+      }
+      tx.commit();
+    }  // closed (rollback journal, no WAL files) before the rename
+    std::filesystem::rename(temp, path);
+  } catch (...) {
+    std::error_code ignored;
+    std::filesystem::remove(temp, ignored);
+    throw;
+  }
+  return open(path, &identity);
+}
+
+ResultsStore ResultsStore::open(const std::filesystem::path& path, const PlanIdentity* expected) {
+  if (!std::filesystem::exists(path)) throw SqliteError(path.string() + ": no such database");
+  Database db(path, Database::Mode::ReadWrite);
+  const auto version = meta_value(db, "schema_version");
+  if (version != std::to_string(kSchemaVersion)) {
+    throw SqliteError(path.string() + ": schema version " + version + ", expected " +
+                      std::to_string(kSchemaVersion));
+  }
+  configure_connection(db);
+  ResultsStore store(std::move(db));
+  if (expected != nullptr) {
+    const auto found = store.identity();
+    if (found.plan_hash != expected->plan_hash) {
+      throw SqliteError(path.string() + ": holds sweep '" + found.name + "' (plan " +
+                        found.plan_hash + ", " + std::to_string(found.plan_trials) +
+                        " trials), not this sweep '" + expected->name + "' (plan " +
+                        expected->plan_hash + ", " + std::to_string(expected->plan_trials) +
+                        " trials)");
+    }
+  }
+  return store;
+}
+
+PlanIdentity ResultsStore::identity() const {
+  PlanIdentity id;
+  id.name = meta_value(db_, "name");
+  id.plan_hash = meta_value(db_, "plan_hash");
+  id.plan_trials = std::stoll(meta_value(db_, "plan_trials"));
+  Statement q(db_, "SELECT key FROM swept_keys ORDER BY position");
+  while (q.step()) id.swept_keys.push_back(q.text(0));
+  return id;
+}
+
+std::int64_t ResultsStore::begin_experiment(const ExperimentRecord& r) {
+  Transaction tx(db_);
+  Statement q(db_,
+              "INSERT INTO experiments(sweep_file, sweep_text, shard_index, shard_count, jobs, "
+              "git_revision, host, cpu_model, compiler, bullet_version, fingerbench_version, "
+              "started_at, status) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, 'running')");
+  const auto& p = r.provenance;
+  q.bind(1, std::string_view(r.sweep_file)).bind(2, std::string_view(r.sweep_text));
+  q.bind(3, std::int64_t{r.shard.index}).bind(4, std::int64_t{r.shard.count});
+  q.bind(5, std::int64_t{r.jobs});
+  q.bind(6, std::string_view(p.git_revision)).bind(7, std::string_view(p.host));
+  q.bind(8, std::string_view(p.cpu_model)).bind(9, std::string_view(p.compiler));
+  q.bind(10, std::string_view(p.bullet_version)).bind(11, std::string_view(p.fingerbench_version));
+  q.bind(12, std::string_view(utc_timestamp()));
+  q.run();
+  const auto id = db_.last_insert_rowid();
+  tx.commit();
+  return id;
+}
+
+void ResultsStore::end_experiment(std::int64_t experiment_id, const std::string& status) {
+  Statement q(db_, "UPDATE experiments SET finished_at = ?, status = ? WHERE id = ?");
+  q.bind(1, std::string_view(utc_timestamp())).bind(2, std::string_view(status));
+  q.bind(3, experiment_id);
+  q.run();
+}
+
+std::unordered_set<std::string> ResultsStore::stored_trial_ids() const {
+  std::unordered_set<std::string> ids;
+  Statement q(db_, "SELECT trial_id FROM trials");
+  while (q.step()) ids.insert(q.text(0));
+  return ids;
+}
+
+std::int64_t ResultsStore::trial_count() const {
+  Statement q(db_, "SELECT count(*) FROM trials");
+  q.step();
+  return q.int64(0);
+}
+
+void ResultsStore::write_trials(std::int64_t experiment_id, std::span<const TrialRecord> trials) {
+  if (trials.empty()) return;
+  const auto id = identity();
+  const std::set<std::string> swept(id.swept_keys.begin(), id.swept_keys.end());
+  Transaction tx(db_);
+  Statement trial(db_,
+                  "INSERT INTO trials VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, "
+                  "?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
+  Statement param(db_, "INSERT INTO trial_params(trial_index, key, value, swept) VALUES (?,?,?,?)");
+  Statement series(db_, "INSERT INTO trial_series VALUES (?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?)");
+  Statement event(db_, "INSERT INTO trial_events VALUES (?,?,?,?,?,?,?,?,?,?,?,?)");
+  for (const auto& t : trials) insert_trial(experiment_id, t, swept, trial, param, series, event);
+  tx.commit();
+}
+
+}  // namespace fingerbench::bench

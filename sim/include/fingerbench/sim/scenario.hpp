@@ -1,0 +1,90 @@
+#pragma once
+// A trial scenario as data: scenarios/NAME.yaml (schema in scenarios/README.md) plus `--set`
+// overrides. Every parameter a trial uses lives here, so summary.json and the results database
+// can record exactly what was in force. Loading validates everything (io::ConfigError with
+// FILE:LINE:COL and the key) before any world is built.
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <span>
+#include <string>
+#include <vector>
+
+#include <Eigen/Geometry>
+#include <nlohmann/json.hpp>
+
+#include "fingerbench/core/baseline_policies.hpp"
+#include "fingerbench/core/thresholds.hpp"
+#include "fingerbench/objects/object_spec.hpp"
+#include "fingerbench/sim/physics_config.hpp"
+#include "fingerbench/sim/planner.hpp"
+#include "fingerbench/sim/sensor_model.hpp"
+
+namespace fingerbench::sim {
+
+enum class LayoutChoice { Pps, Bh8280 };
+
+struct HandSetup {
+  LayoutChoice layout = LayoutChoice::Pps;
+  std::optional<double> spread_rad;  // default: the planner's default for the object
+  double grasp_torque_nm = 0.35;     // torque limit of every finger while closing and lifting
+  double breakaway_torque_nm = 1.5;  // TorqueSwitch threshold at the proximal joint
+  double max_torque_nm = 2.5;        // ceiling of any torque limit (the puck's MT saturation)
+};
+
+struct GraspSetup {
+  std::optional<Eigen::Vector3d> object_in_palm_m;  // default: the planner's default pose
+  double close_time_s = 1.5;                        // fingers close on the object
+  double settle_time_s = 0.3;                       // before the lift, pressures settle
+  double close_overshoot_counts = 6000;  // close target beyond the nominal touch (squeezes)
+};
+
+struct LiftSetup {
+  double height_m = 0.05;
+  double speed_m_s = 0.05;
+  double settle_time_s = 0.5;  // after the lift, before the task starts
+};
+
+struct TaskSetup {
+  double tactile_rate_hz = 30.0;
+  double timeout_s = 120.0;
+  double hold_time_s = 1.0;       // after the task ends, before judging
+  double drop_distance_m = 0.03;  // object this far below its lifted height = dropped
+};
+
+struct Scenario {
+  std::string name;
+  std::string description;
+  std::string source;          // file it came from
+  std::string effective_yaml;  // the document after overrides (provenance)
+  objects::ObjectSpec object;
+  std::string policy = "paper";
+  core::Thresholds thresholds;
+  core::PolicyParams policy_params;
+  HandSetup hand;
+  GraspSetup grasp;
+  LiftSetup lift;
+  std::optional<ObjectPath> path;    // default: the planner's default path for the object
+  PlannerErrorModel planner_errors;  // seed is set from the trial seed
+  double planner_squeeze_m = 0.0;
+  SensorModelConfig sensor;  // seed is set from the trial seed
+  PhysicsConfig physics;
+  TableConfig table;
+  TaskSetup task;
+};
+
+// Directory of the named scenarios: $FINGERBENCH_DATA_DIR/scenarios, else the source tree's.
+std::filesystem::path scenario_directory();
+std::vector<std::string> scenario_names();
+
+// NAME (a file in scenario_directory()) or a path to a .yaml file. Overrides are "key=value"
+// texts: "object=NAME" picks another object, "object.KEY=V" changes the object's own fields, any
+// other key addresses the scenario document ("policy=pi", "sensor.noise_std_kpa=0.5",
+// "thresholds.F3.safety_kpa=12"). Throws io::ConfigError.
+Scenario load_scenario(const std::string& name_or_path,
+                       std::span<const std::string> overrides = {});
+
+// Every parameter in force, as JSON (summary.json "params").
+nlohmann::json scenario_params_json(const Scenario& s);
+
+}  // namespace fingerbench::sim

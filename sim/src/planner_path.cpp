@@ -1,0 +1,198 @@
+// The object path split into steps, each step's touch counts, and the error model on top.
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <numbers>
+#include <random>
+#include <stdexcept>
+#include <string>
+
+#include "fingerbench/sim/planner.hpp"
+
+namespace fingerbench::sim {
+namespace {
+
+namespace kin = core::kinematics;
+
+constexpr int kMaxSteps = 1'000'000;
+constexpr auto kSpread = static_cast<std::size_t>(core::Motor::Spread);
+
+void require_finite(double v, const char* field) {
+  if (!std::isfinite(v)) {
+    throw std::invalid_argument(std::string("planner: ") + field + " is not finite");
+  }
+}
+
+// Standard normal deviates from mt19937_64 by Box-Muller (hand-written: std::normal_distribution
+// differs between standard libraries, and a seed must give the same trajectory everywhere).
+class GaussianSource {
+ public:
+  explicit GaussianSource(std::uint64_t seed) : engine_(seed) {}
+  double next() {
+    if (has_spare_) {
+      has_spare_ = false;
+      return spare_;
+    }
+    constexpr double kTwoPow53 = 9007199254740992.0;
+    const double u1 = (static_cast<double>(engine_() >> 11) + 1.0) / kTwoPow53;  // (0, 1]
+    const double u2 = static_cast<double>(engine_() >> 11) / kTwoPow53;          // [0, 1)
+    const double r = std::sqrt(-2.0 * std::log(u1));
+    const double a = 2.0 * std::numbers::pi * u2;
+    spare_ = r * std::sin(a);
+    has_spare_ = true;
+    return r * std::cos(a);
+  }
+
+ private:
+  std::mt19937_64 engine_;
+  double spare_ = 0.0;
+  bool has_spare_ = false;
+};
+
+void validate(const PlannerErrorModel& e) {
+  require_finite(e.bias_counts, "error model bias_counts");
+  require_finite(e.noise_counts, "error model noise_counts");
+  require_finite(e.size_error, "error model size_error");
+  if (e.noise_counts < 0.0) {
+    throw std::invalid_argument("planner: error model noise_counts must be >= 0");
+  }
+  if (e.size_error <= -1.0) {
+    throw std::invalid_argument("planner: error model size_error must be > -1 (a positive size)");
+  }
+}
+
+Eigen::Isometry3d pose_at(const Eigen::Isometry3d& start, const ObjectPath& path,
+                          const Eigen::Vector3d& axis, double fraction) {
+  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+  pose.translation() = start.translation() + fraction * path.translation_m;
+  // Rotation about an axis through the object's reference point, axes of the palm frame.
+  pose.linear() = Eigen::AngleAxisd(fraction * path.rotation_rad, axis).toRotationMatrix() *
+                  start.linear();
+  return pose;
+}
+
+std::int32_t spread_at(std::int32_t start_counts, const ObjectPath& path, double fraction,
+                       int step) {
+  const std::int32_t counts = start_counts + kin::spread_counts(fraction * path.spread_delta_rad);
+  if (counts < 0 || counts > kin::spread_counts(kin::kSpreadMaxRad)) {
+    throw PlanError(step, 0,
+                    "planner: at step " + std::to_string(step) + ", the spread (" +
+                        std::to_string(counts) + " counts) leaves its range 0..pi");
+  }
+  return counts;
+}
+
+}  // namespace
+
+int ObjectPath::step_count() const {
+  require_finite(translation_m.x(), "path translation x");
+  require_finite(translation_m.y(), "path translation y");
+  require_finite(translation_m.z(), "path translation z");
+  require_finite(rotation_rad, "path rotation");
+  require_finite(spread_delta_rad, "path spread delta");
+  if (rotation_rad != 0.0 && !(rotation_axis.norm() > 1e-12)) {
+    throw std::invalid_argument("planner: path rotation axis is zero");
+  }
+  if (steps < 0 || steps > kMaxSteps) {
+    throw std::invalid_argument("planner: path steps must be 0 (from step sizes) .. " +
+                                std::to_string(kMaxSteps));
+  }
+  if (steps > 0) return steps;
+  double n = 1.0;
+  const double length = translation_m.norm();
+  const double angle = std::max(std::abs(rotation_rad), std::abs(spread_delta_rad));
+  if (length > 0.0) {
+    if (!(max_step_m > 0.0)) throw std::invalid_argument("planner: max_step_m must be > 0");
+    n = std::max(n, std::ceil(length / max_step_m));
+  }
+  if (angle > 0.0) {
+    if (!(max_step_rad > 0.0)) throw std::invalid_argument("planner: max_step_rad must be > 0");
+    n = std::max(n, std::ceil(angle / max_step_rad));
+  }
+  if (!(n <= kMaxSteps)) {
+    throw std::invalid_argument("planner: the path needs more than " + std::to_string(kMaxSteps) +
+                                " steps; use larger step sizes");
+  }
+  return static_cast<int>(n);
+}
+
+std::vector<core::MotorCounts> Plan::trajectory() const {
+  std::vector<core::MotorCounts> out;
+  out.reserve(waypoints.size());
+  for (const PlanWaypoint& w : waypoints) out.push_back(w.counts);
+  return out;
+}
+
+Plan plan_path(const objects::ObjectSpec& object, const Grasp& grasp, const ObjectPath& path,
+               const PlannerOptions& options, const PlannerErrorModel& errors) {
+  validate(errors);
+  require_finite(options.squeeze_m, "squeeze_m");
+  const int steps = path.step_count();
+  const Eigen::Vector3d axis =
+      path.rotation_rad != 0.0 ? path.rotation_axis.normalized() : Eigen::Vector3d::UnitZ();
+  const ContactScene scene(object, options.hand, 1.0 + errors.size_error);
+  const std::int32_t max_counts = kin::proximal_counts(kin::kProximalMaxRad);
+
+  // Step 0: where the believed object is touched from the grasp. A failure here always throws:
+  // the grasp does not touch the object, so there is nothing to plan from.
+  PlanWaypoint previous;
+  previous.counts = grasp.counts;
+  previous.object_pose = grasp.object_pose;
+  for (int f = 1; f <= core::kFingerCount; ++f) {
+    previous.touch_counts[static_cast<std::size_t>(f - 1)] =
+        solve_touch(scene, f, grasp.counts, grasp.object_pose, options, 0);
+  }
+  const auto touch0 = previous.touch_counts;
+  auto contacts_at = [&](PlanWaypoint& w) {
+    core::MotorCounts at = w.counts;
+    for (std::size_t k = 0; k < core::kFingerCount; ++k) at[k] = w.touch_counts[k];
+    const kin::JointAngles q = kin::joint_angles(at);
+    for (int f = 1; f <= core::kFingerCount; ++f) {
+      w.contacts[static_cast<std::size_t>(f - 1)] = scene.finger_contact(f, q, w.object_pose);
+    }
+  };
+  contacts_at(previous);
+
+  Plan plan;
+  plan.planned_steps = steps;
+  plan.waypoints.reserve(static_cast<std::size_t>(steps) + 1);
+  plan.waypoints.push_back(previous);
+
+  GaussianSource gauss(errors.seed);
+  std::array<double, core::kFingerCount> accumulated_error{};
+  for (int i = 1; i <= steps; ++i) {
+    const double fraction = static_cast<double>(i) / steps;
+    PlanWaypoint w;
+    w.object_pose = pose_at(grasp.object_pose, path, axis, fraction);
+    try {
+      core::MotorCounts search = previous.counts;
+      search[kSpread] = spread_at(grasp.counts[kSpread], path, fraction, i);
+      for (std::size_t k = 0; k < core::kFingerCount; ++k) search[k] = previous.touch_counts[k];
+      for (int f = 1; f <= core::kFingerCount; ++f) {
+        const auto k = static_cast<std::size_t>(f - 1);
+        w.touch_counts[k] = solve_touch(scene, f, search, w.object_pose, options, i);
+      }
+      w.counts[kSpread] = search[kSpread];
+    } catch (const PlanError& e) {
+      if (options.on_unreachable == UnreachablePolicy::Throw) throw;
+      plan.truncated = true;
+      plan.truncation = e.what();
+      break;
+    }
+    for (std::size_t k = 0; k < core::kFingerCount; ++k) {
+      accumulated_error[k] += errors.bias_counts + errors.noise_counts * gauss.next();
+      const double counts = static_cast<double>(grasp.counts[k]) + w.touch_counts[k] - touch0[k] +
+                            std::round(accumulated_error[k]);
+      // A command beyond the joint range is clipped, as the puck would.
+      w.counts[k] = static_cast<std::int32_t>(std::clamp(counts, 0.0, static_cast<double>(max_counts)));
+    }
+    contacts_at(w);
+    plan.waypoints.push_back(w);
+    previous = w;
+  }
+  plan.fcl_queries = scene.queries();
+  plan.fcl_wall_s = scene.query_wall_s();
+  return plan;
+}
+
+}  // namespace fingerbench::sim

@@ -1,0 +1,289 @@
+#include "fingerbench/sim/scenario.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <numbers>
+
+#include "fingerbench/io/config.hpp"
+#include "fingerbench/objects/catalogue.hpp"
+
+namespace fingerbench::sim {
+namespace {
+
+constexpr double kDegToRad = std::numbers::pi / 180.0;
+
+bool starts_with(std::string_view s, std::string_view prefix) {
+  return s.substr(0, prefix.size()) == prefix;
+}
+
+core::FingerThresholds read_finger(const io::ConfigMap& m) {
+  core::FingerThresholds f;
+  f.readjust_kpa = m.non_negative("readjust_kpa");
+  f.safety_kpa = m.non_negative("safety_kpa");
+  f.change_kpa = m.positive("change_kpa");
+  return f;
+}
+
+core::Thresholds read_thresholds(const io::ConfigMap& m) {
+  core::Thresholds t;
+  static constexpr std::string_view kFingers[] = {"F1", "F2", "F3"};
+  for (std::size_t f = 0; f < 3; ++f) t.finger[f] = read_finger(m.mapping(kFingers[f]));
+  t.max_readjustments = static_cast<int>(m.integer("max_readjustments", 10, 0, 1000));
+  t.torque_increment_nm = m.non_negative("torque_increment_nm", 0.02);
+  t.contact_floor_kpa = m.non_negative("contact_floor_kpa", 1.0);
+  if (const std::string e = core::threshold_error(t); !e.empty()) m.value().fail(e);
+  return t;
+}
+
+core::PolicyParams read_policy_params(const std::optional<io::ConfigMap>& m) {
+  core::PolicyParams p;
+  if (!m) return p;
+  p.squeeze_torque_nm = m->positive("squeeze_torque_nm", p.squeeze_torque_nm);
+  p.pi_kp_nm_per_kpa = m->non_negative("pi_kp_nm_per_kpa", p.pi_kp_nm_per_kpa);
+  p.pi_ki_nm_per_kpa_s = m->non_negative("pi_ki_nm_per_kpa_s", p.pi_ki_nm_per_kpa_s);
+  p.pi_min_torque_nm = m->non_negative("pi_min_torque_nm", p.pi_min_torque_nm);
+  p.pi_max_torque_nm = m->positive("pi_max_torque_nm", p.pi_max_torque_nm);
+  p.rebaseline_settle_frames =
+      static_cast<int>(m->integer("rebaseline_settle_frames", p.rebaseline_settle_frames, 1, 1000));
+  p.rebaseline_max = static_cast<int>(m->integer("rebaseline_max", p.rebaseline_max, 0, 100));
+  p.centroid_shift_tactels = m->non_negative("centroid_shift_tactels", p.centroid_shift_tactels);
+  return p;
+}
+
+std::filesystem::path data_root() {
+  if (const char* env = std::getenv("FINGERBENCH_DATA_DIR"); env != nullptr && *env != '\0')
+    return env;
+  return FINGERBENCH_SOURCE_DIR;
+}
+
+}  // namespace
+
+std::filesystem::path scenario_directory() { return data_root() / "scenarios"; }
+
+std::vector<std::string> scenario_names() {
+  std::vector<std::string> names;
+  std::error_code ec;
+  for (const auto& entry : std::filesystem::directory_iterator(scenario_directory(), ec)) {
+    if (entry.path().extension() == ".yaml") names.push_back(entry.path().stem().string());
+  }
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
+Scenario load_scenario(const std::string& name_or_path, std::span<const std::string> overrides) {
+  std::filesystem::path path = name_or_path;
+  if (path.extension() != ".yaml") {
+    path = scenario_directory() / (name_or_path + ".yaml");
+    if (!std::filesystem::exists(path)) {
+      std::string known;
+      for (const std::string& n : scenario_names()) known += (known.empty() ? "" : ", ") + n;
+      throw io::ConfigError("unknown scenario '" + name_or_path + "' (known: " + known + ")");
+    }
+  }
+  // Split the overrides: object ones go to the object loader, the rest to the scenario document.
+  std::vector<std::string> object_sets;
+  std::vector<std::string> scenario_sets;
+  for (const std::string& o : overrides) {
+    if (starts_with(o, "object."))
+      object_sets.push_back(o.substr(7));
+    else
+      scenario_sets.push_back(o);
+  }
+  io::ConfigDocument doc = io::ConfigDocument::load_file(path);
+  for (const std::string& o : scenario_sets) doc.apply_override(o);
+  const io::ConfigMap root = doc.root();
+
+  Scenario s;
+  s.source = path.string();
+  s.effective_yaml = doc.emit();
+  s.name = root.string("name", path.stem().string());
+  s.description = root.string("description", "");
+  {
+    const io::ConfigValue object_name = root.get("object");
+    try {
+      s.object = objects::load_object(object_name.as_string(), object_sets);
+    } catch (const io::ConfigError& e) {
+      // Unknown object names point at the scenario line that asked for it.
+      if (object_sets.empty() && std::string(e.what()).find("unknown object") != std::string::npos)
+        object_name.fail(e.what());
+      throw;
+    }
+  }
+  s.policy = root.string("policy", "paper");
+  s.thresholds = read_thresholds(root.mapping("thresholds"));
+  s.policy_params = read_policy_params(root.optional_mapping("policy_params"));
+
+  if (const auto hand = root.optional_mapping("hand")) {
+    s.hand.layout = hand->enumeration<LayoutChoice>(
+        "tactile_layout", {{"pps", LayoutChoice::Pps}, {"bh8-280", LayoutChoice::Bh8280}},
+        LayoutChoice::Pps);
+    if (hand->has("spread_deg"))
+      s.hand.spread_rad = hand->number("spread_deg", std::nullopt, {0.0, 180.0}) * kDegToRad;
+    s.hand.grasp_torque_nm = hand->positive("grasp_torque_nm", s.hand.grasp_torque_nm);
+    s.hand.breakaway_torque_nm = hand->positive("breakaway_torque_nm", s.hand.breakaway_torque_nm);
+    s.hand.max_torque_nm = hand->positive("max_torque_nm", s.hand.max_torque_nm);
+    if (s.hand.grasp_torque_nm > s.hand.max_torque_nm)
+      hand->get("grasp_torque_nm").fail("exceeds hand.max_torque_nm");
+  }
+  if (const auto grasp = root.optional_mapping("grasp")) {
+    if (grasp->has("object_in_palm_m"))
+      s.grasp.object_in_palm_m = grasp->vector3("object_in_palm_m");
+    s.grasp.close_time_s = grasp->positive("close_time_s", s.grasp.close_time_s);
+    s.grasp.settle_time_s = grasp->non_negative("settle_time_s", s.grasp.settle_time_s);
+    s.grasp.close_overshoot_counts =
+        grasp->non_negative("close_overshoot_counts", s.grasp.close_overshoot_counts);
+  }
+  if (const auto lift = root.optional_mapping("lift")) {
+    s.lift.height_m = lift->non_negative("height_m", s.lift.height_m);
+    s.lift.speed_m_s = lift->positive("speed_m_s", s.lift.speed_m_s);
+    s.lift.settle_time_s = lift->non_negative("settle_time_s", s.lift.settle_time_s);
+  }
+  if (const auto path_map = root.optional_mapping("path")) {
+    ObjectPath p;
+    p.translation_m = path_map->vector3("translate_m", Eigen::Vector3d::Zero());
+    p.rotation_rad = path_map->number("rotate_deg", 0.0, {-180.0, 180.0}) * kDegToRad;
+    p.rotation_axis = path_map->vector3("axis", Eigen::Vector3d::UnitZ());
+    p.spread_delta_rad = path_map->number("spread_delta_deg", 0.0, {-180.0, 180.0}) * kDegToRad;
+    p.steps = static_cast<int>(path_map->integer("steps", 0, 0, 100000));
+    p.max_step_m = path_map->positive("max_step_m", p.max_step_m);
+    if (p.rotation_rad != 0.0 && p.rotation_axis.norm() == 0.0)
+      path_map->get("axis").fail("must not be zero when rotate_deg is set");
+    s.path = p;
+  }
+  if (const auto planner = root.optional_mapping("planner")) {
+    s.planner_errors.bias_counts = planner->number("bias_counts", 0.0);
+    s.planner_errors.noise_counts = planner->non_negative("noise_counts", 0.0);
+    s.planner_errors.size_error = planner->number("size_error", 0.0, {-0.5, 0.5});
+    s.planner_squeeze_m = planner->non_negative("squeeze_mm", 0.0) * 1e-3;
+  }
+  if (const auto sensor = root.optional_mapping("sensor")) {
+    s.sensor.noise_std_kpa = sensor->non_negative("noise_std_kpa", 0.0);
+    s.sensor.drift_kpa_per_sqrt_s = sensor->non_negative("drift_kpa_per_sqrt_s", 0.0);
+    s.sensor.dead_fraction = sensor->number("dead_fraction", 0.0, {0.0, 1.0});
+  }
+  if (const auto physics = root.optional_mapping("physics")) {
+    s.physics.rate_hz = physics->number("rate_hz", s.physics.rate_hz, {60.0, 10000.0});
+    s.physics.solver_iterations = static_cast<int>(
+        physics->integer("solver_iterations", s.physics.solver_iterations, 1, 1000));
+  }
+  if (const auto table = root.optional_mapping("table")) {
+    s.table.enabled = table->boolean("enabled", true);
+    s.table.friction = table->non_negative("friction", s.table.friction);
+  }
+  if (const auto task = root.optional_mapping("task")) {
+    s.task.tactile_rate_hz = task->number("tactile_rate_hz", 30.0, {1.0, 1000.0});
+    s.task.timeout_s = task->positive("timeout_s", s.task.timeout_s);
+    s.task.hold_time_s = task->non_negative("hold_time_s", s.task.hold_time_s);
+    s.task.drop_distance_m = task->positive("drop_distance_m", s.task.drop_distance_m);
+  }
+  root.finish();
+  return s;
+}
+
+}  // namespace fingerbench::sim
+
+namespace fingerbench::sim {
+namespace {
+
+nlohmann::json vec3(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
+
+nlohmann::json object_json(const objects::ObjectSpec& o) {
+  nlohmann::json j;
+  j["name"] = o.name;
+  j["source"] = o.source_file;
+  j["mass_kg"] = o.mass_kg;
+  j["total_mass_kg"] = o.total_mass_kg();
+  j["com_m"] = vec3(o.com_m);
+  j["inertia_diag_kgm2"] = vec3(o.inertia_diag_kgm2);
+  j["friction"] = o.friction;
+  j["rolling_friction"] = o.rolling_friction;
+  j["spinning_friction"] = o.spinning_friction;
+  j["restitution"] = o.restitution;
+  j["hollow"] = o.hollow;
+  j["primitives"] = o.shapes.size();
+  nlohmann::json inner = nlohmann::json::array();
+  for (const objects::InnerMass& m : o.inner_masses)
+    inner.push_back({{"radius_m", m.radius_m},
+                     {"mass_kg", m.mass_kg},
+                     {"friction", m.friction},
+                     {"rolling_friction", m.rolling_friction},
+                     {"restitution", m.restitution},
+                     {"start_position_m", vec3(m.start_position_m)}});
+  j["inner_masses"] = inner;
+  return j;
+}
+
+}  // namespace
+
+nlohmann::json scenario_params_json(const Scenario& s) {
+  nlohmann::json j;
+  j["scenario"] = s.name;
+  j["scenario_source"] = s.source;
+  j["object"] = object_json(s.object);
+  j["policy"] = s.policy;
+  nlohmann::json th;
+  for (std::size_t f = 0; f < 3; ++f) {
+    th["F" + std::to_string(f + 1)] = {{"readjust_kpa", s.thresholds.finger[f].readjust_kpa},
+                                       {"safety_kpa", s.thresholds.finger[f].safety_kpa},
+                                       {"change_kpa", s.thresholds.finger[f].change_kpa}};
+  }
+  th["max_readjustments"] = s.thresholds.max_readjustments;
+  th["torque_increment_nm"] = s.thresholds.torque_increment_nm;
+  th["contact_floor_kpa"] = s.thresholds.contact_floor_kpa;
+  j["thresholds"] = th;
+  const core::PolicyParams& p = s.policy_params;
+  j["policy_params"] = {{"squeeze_torque_nm", p.squeeze_torque_nm},
+                        {"pi_kp_nm_per_kpa", p.pi_kp_nm_per_kpa},
+                        {"pi_ki_nm_per_kpa_s", p.pi_ki_nm_per_kpa_s},
+                        {"pi_min_torque_nm", p.pi_min_torque_nm},
+                        {"pi_max_torque_nm", p.pi_max_torque_nm},
+                        {"rebaseline_settle_frames", p.rebaseline_settle_frames},
+                        {"rebaseline_max", p.rebaseline_max},
+                        {"centroid_shift_tactels", p.centroid_shift_tactels}};
+  j["hand"] = {{"tactile_layout", s.hand.layout == LayoutChoice::Pps ? "pps" : "bh8-280"},
+               {"grasp_torque_nm", s.hand.grasp_torque_nm},
+               {"breakaway_torque_nm", s.hand.breakaway_torque_nm},
+               {"max_torque_nm", s.hand.max_torque_nm}};
+  if (s.hand.spread_rad) j["hand"]["spread_rad"] = *s.hand.spread_rad;
+  j["grasp"] = {{"close_time_s", s.grasp.close_time_s},
+                {"settle_time_s", s.grasp.settle_time_s},
+                {"close_overshoot_counts", s.grasp.close_overshoot_counts}};
+  if (s.grasp.object_in_palm_m) j["grasp"]["object_in_palm_m"] = vec3(*s.grasp.object_in_palm_m);
+  j["lift"] = {{"height_m", s.lift.height_m},
+               {"speed_m_s", s.lift.speed_m_s},
+               {"settle_time_s", s.lift.settle_time_s}};
+  if (s.path) {
+    j["path"] = {{"translate_m", vec3(s.path->translation_m)},
+                 {"rotate_rad", s.path->rotation_rad},
+                 {"axis", vec3(s.path->rotation_axis)},
+                 {"spread_delta_rad", s.path->spread_delta_rad},
+                 {"steps", s.path->steps},
+                 {"max_step_m", s.path->max_step_m}};
+  }
+  j["planner"] = {{"bias_counts", s.planner_errors.bias_counts},
+                  {"noise_counts", s.planner_errors.noise_counts},
+                  {"size_error", s.planner_errors.size_error},
+                  {"squeeze_m", s.planner_squeeze_m}};
+  j["sensor"] = {{"noise_std_kpa", s.sensor.noise_std_kpa},
+                 {"drift_kpa_per_sqrt_s", s.sensor.drift_kpa_per_sqrt_s},
+                 {"dead_fraction", s.sensor.dead_fraction},
+                 {"min_kpa", s.sensor.range.min_kpa},
+                 {"max_kpa", s.sensor.range.max_kpa},
+                 {"step_kpa", s.sensor.range.step_kpa}};
+  j["physics"] = {{"rate_hz", s.physics.rate_hz},
+                  {"solver_iterations", s.physics.solver_iterations},
+                  {"friction_anchors", s.physics.friction_anchors},
+                  {"contact_erp", s.physics.contact_erp},
+                  {"friction_erp", s.physics.friction_erp},
+                  {"split_impulse", false},
+                  {"gravity_mps2", vec3(s.physics.gravity_mps2)}};
+  j["table"] = {{"enabled", s.table.enabled}, {"friction", s.table.friction}};
+  j["task"] = {{"tactile_rate_hz", s.task.tactile_rate_hz},
+               {"timeout_s", s.task.timeout_s},
+               {"hold_time_s", s.task.hold_time_s},
+               {"drop_distance_m", s.task.drop_distance_m}};
+  return j;
+}
+
+}  // namespace fingerbench::sim
