@@ -192,7 +192,8 @@ std::string ArgParser::usage() const {
     if (s.kind == Kind::Positional) continue;
     std::string help = s.help;
     if (s.required == Required::Yes) help += " (required)";
-    if (s.default_value && !s.default_value->empty()) help += " [default: " + *s.default_value + "]";
+    if (s.default_value && !s.default_value->empty())
+      help += " [default: " + *s.default_value + "]";
     row(left(s), help);
   }
   row("-h, --help", "show this help and exit");

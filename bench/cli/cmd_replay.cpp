@@ -67,8 +67,8 @@ void print_outcome_text(const io::ReplayResult& r, std::size_t waypoint_count,
   else
     std::printf(" at %.3f s", o.time_s);
   std::printf("\n  ticks %llu, frames used %zu of %zu, waypoints %zu of %zu\n",
-              static_cast<unsigned long long>(o.ticks), r.frames_used, log_frames,
-              o.waypoints_done, waypoint_count);
+              static_cast<unsigned long long>(o.ticks), r.frames_used, log_frames, o.waypoints_done,
+              waypoint_count);
   std::printf("  readjustments F1 %u, F2 %u, F3 %u\n", o.readjustments[0], o.readjustments[1],
               o.readjustments[2]);
   std::printf("  final pressures F1 %.2f, F2 %.2f, F3 %.2f kPa\n", o.pressures_kpa[0],
@@ -94,11 +94,12 @@ void print_outcome_json(const io::ReplayResult& r, std::size_t waypoint_count,
 }  // namespace
 
 int run_replay(int argc, char** argv) {
-  ArgParser parser("fingerbench replay",
-                   "Feed a recorded tactile log through a policy and print every decision it takes\n"
-                   "and the outcome. The first frame is the initial grasp; each further frame is one\n"
-                   "tick of the 30 Hz task loop. There is no hand: position targets and torque\n"
-                   "limits are only recorded.");
+  ArgParser parser(
+      "fingerbench replay",
+      "Feed a recorded tactile log through a policy and print every decision it takes\n"
+      "and the outcome. The first frame is the initial grasp; each further frame is one\n"
+      "tick of the 30 Hz task loop. There is no hand: position targets and torque\n"
+      "limits are only recorded.");
   parser.positional("LOG", "tactile log (CSV: time_s[,seq],PAD[i]...)");
   parser.option("--thresholds", "FILE", "thresholds file (YAML)", Required::Yes);
   parser.option("--policy", "NAME", "policy to run", std::string("paper"));

@@ -10,5 +10,6 @@
 namespace fingerbench::cli {
 
 int run_replay(int argc, char** argv);
+int run_run(int argc, char** argv);
 
 }  // namespace fingerbench::cli

@@ -22,6 +22,7 @@ struct Subcommand {
 // One row per subcommand, in the order --help lists them.
 constexpr Subcommand kSubcommands[] = {
     {"replay", "feed a recorded tactile log through a policy and print its decisions", run_replay},
+    {"run", "run one trial of a scenario in simulation (series, summary, figure)", run_run},
 };
 
 void print_help(std::ostream& out) {

@@ -120,7 +120,7 @@ void BarrettHand::publish_tactile(double now_s) {
   // layout's pad (row-major over its rows x cols).
   for (std::size_t m = 0; m < pads_.size(); ++m) {
     if (!pucks_[m].pad_read) continue;
-    const TactelRange r = layout_.pad_range(m);
+    const core::TactelRange r = layout_.pad_range(m);
     for (std::size_t k = 0; k < r.end - r.begin; ++k)
       frame_.pressures_kpa[r.begin + k] = tactile_raw_to_kpa(pads_[m].raw()[k]);
   }

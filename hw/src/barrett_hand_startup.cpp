@@ -66,6 +66,13 @@ std::int32_t BarrettHand::get_property(std::uint8_t puck, int prop_id, const cha
       if (s != RecvStatus::Frame) break;
       const auto r = decode_property_reply(f);
       if (r && r.value.id.from == puck && r.value.prop_id == prop_id) return r.value.value;
+      // Pucks answer GET P in the packed 22-bit format on group 3 (OWD, libbarrett's position
+      // parser); whether a directed GET P may also come back on group 6 is not documented, so
+      // both are accepted.
+      if (prop_id == tables_[0].id(Prop::P) || prop_id == 48) {
+        const auto pos = decode_position_reply(f);
+        if (pos && pos.value.puck == puck) return pos.value.primary;
+      }
     }
   }
   throw HandStartupError(puck_name(puck) + ": no reply to GET " + what + " within " +

@@ -92,8 +92,8 @@ ConfigOverride parse_override(std::string_view text) {
   std::size_t start = 0;
   while (true) {
     const std::size_t dot = key.find('.', start);
-    const std::string_view part = key.substr(start, dot == std::string_view::npos ? key.npos
-                                                                                   : dot - start);
+    const std::string_view part =
+        key.substr(start, dot == std::string_view::npos ? key.npos : dot - start);
     if (part.empty()) throw fail("empty key component in '" + std::string(key) + "'");
     o.keys.emplace_back(part);
     if (dot == std::string_view::npos) break;
@@ -171,9 +171,9 @@ std::string ConfigValue::as_string() const {
 
 Eigen::Vector3d ConfigValue::as_vector3() const {
   if (!node_ || !node_.IsSequence() || node_.size() != 3)
-    fail("expected [x, y, z], got " +
-         (node_ && node_.IsSequence() ? "a sequence of " + std::to_string(node_.size())
-                                      : describe(node_)));
+    fail("expected [x, y, z], got " + (node_ && node_.IsSequence()
+                                           ? "a sequence of " + std::to_string(node_.size())
+                                           : describe(node_)));
   const std::vector<ConfigValue> items = as_sequence();
   return {items[0].as_number(), items[1].as_number(), items[2].as_number()};
 }
@@ -218,7 +218,8 @@ std::optional<ConfigValue> ConfigMap::find(std::string_view key) const {
 
 ConfigValue ConfigMap::get(std::string_view key) const {
   if (auto v = find(key)) return *v;
-  std::string msg = self_.where() + ": key '" + child_path(path(), key) + "': required key is missing";
+  std::string msg =
+      self_.where() + ": key '" + child_path(path(), key) + "': required key is missing";
   throw ConfigError(msg);
 }
 
@@ -380,8 +381,8 @@ void ConfigDocument::apply_override(const ConfigOverride& o) {
     if (node.IsSequence()) {
       const std::optional<std::size_t> index = parse_index(key);
       if (!index || *index >= node.size())
-        throw fail("key '" + path + "' is a sequence of " + std::to_string(node.size()) +
-                   "; '" + key + "' is not an index into it");
+        throw fail("key '" + path + "' is a sequence of " + std::to_string(node.size()) + "; '" +
+                   key + "' is not an index into it");
       path = index_path(path, *index);
       if (last) {
         node[*index] = o.value;

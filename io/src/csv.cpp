@@ -13,7 +13,8 @@ std::string_view trim(std::string_view s, int& column) {
     s.remove_prefix(1);
     ++column;
   }
-  while (!s.empty() && (s.back() == ' ' || s.back() == '\t' || s.back() == '\r')) s.remove_suffix(1);
+  while (!s.empty() && (s.back() == ' ' || s.back() == '\t' || s.back() == '\r'))
+    s.remove_suffix(1);
   return s;
 }
 
@@ -70,7 +71,8 @@ double CsvReader::number(std::size_t i) const {
   const std::string_view s = cell(i);
   double v = 0.0;
   const auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
-  if (ec == std::errc::result_out_of_range) fail_cell(i, "number '" + std::string(s) + "' is out of range");
+  if (ec == std::errc::result_out_of_range)
+    fail_cell(i, "number '" + std::string(s) + "' is out of range");
   if (ec != std::errc{} || end != s.data() + s.size() || s.empty())
     fail_cell(i, "expected a number, got '" + std::string(s) + "'");
   if (!std::isfinite(v)) fail_cell(i, "expected a finite number, got '" + std::string(s) + "'");
@@ -81,14 +83,16 @@ std::int64_t CsvReader::integer(std::size_t i) const {
   const std::string_view s = cell(i);
   std::int64_t v = 0;
   const auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
-  if (ec == std::errc::result_out_of_range) fail_cell(i, "integer '" + std::string(s) + "' is out of range");
+  if (ec == std::errc::result_out_of_range)
+    fail_cell(i, "integer '" + std::string(s) + "' is out of range");
   if (ec != std::errc{} || end != s.data() + s.size() || s.empty())
     fail_cell(i, "expected an integer, got '" + std::string(s) + "'");
   return v;
 }
 
 void CsvReader::fail_cell(std::size_t i, std::string_view what) const {
-  std::string msg = name_ + ":" + std::to_string(line_no_) + ":" + std::to_string(cells_[i].column) + ": ";
+  std::string msg =
+      name_ + ":" + std::to_string(line_no_) + ":" + std::to_string(cells_[i].column) + ": ";
   if (line_no_ != header_line_ && i < header_.size()) msg += "column '" + header_[i] + "': ";
   msg += what;
   throw FileError(msg);

@@ -65,7 +65,8 @@ TactileLog parse_tactile_log(std::string_view text, std::string name) {
     if (!log->frames.empty()) {
       const core::TactileFrame& prev = log->frames.back();
       if (!(frame.time_s > prev.time_s))
-        csv.fail_cell(0, "time_s must increase (previous frame: " + format_number(prev.time_s) + ")");
+        csv.fail_cell(0,
+                      "time_s must increase (previous frame: " + format_number(prev.time_s) + ")");
       if (has_seq && !(frame.seq > prev.seq))
         csv.fail_cell(1, "seq must increase (previous frame: " + std::to_string(prev.seq) + ")");
     }
@@ -94,8 +95,8 @@ std::string format_tactile_log(const core::TactileLayout& layout,
   for (const core::TactileFrame& f : frames) {
     if (f.pressures_kpa.size() != layout.tactel_count())
       throw std::invalid_argument("tactile log: a frame has " +
-                                  std::to_string(f.pressures_kpa.size()) +
-                                  " tactels, the layout " + std::to_string(layout.tactel_count()));
+                                  std::to_string(f.pressures_kpa.size()) + " tactels, the layout " +
+                                  std::to_string(layout.tactel_count()));
     out += format_number(f.time_s);
     out += ',';
     out += std::to_string(f.seq);

@@ -54,10 +54,10 @@ std::string format_thresholds(const core::Thresholds& t) {
   for (std::size_t f = 0; f < kFingerKeys.size(); ++f) {
     const core::FingerThresholds& ft = t.finger[f];
     // Numbers as their shortest exact text, so that a written file reads back bit-identical.
-    out << YAML::Key << kFingerKeys[f] << YAML::Value << YAML::Flow << YAML::BeginMap
-        << YAML::Key << "readjust_kpa" << YAML::Value << format_number(ft.readjust_kpa)
-        << YAML::Key << "safety_kpa" << YAML::Value << format_number(ft.safety_kpa) << YAML::Key
-        << "change_kpa" << YAML::Value << format_number(ft.change_kpa) << YAML::EndMap;
+    out << YAML::Key << kFingerKeys[f] << YAML::Value << YAML::Flow << YAML::BeginMap << YAML::Key
+        << "readjust_kpa" << YAML::Value << format_number(ft.readjust_kpa) << YAML::Key
+        << "safety_kpa" << YAML::Value << format_number(ft.safety_kpa) << YAML::Key << "change_kpa"
+        << YAML::Value << format_number(ft.change_kpa) << YAML::EndMap;
   }
   out << YAML::EndMap;
   out << YAML::Key << "max_readjustments" << YAML::Value << t.max_readjustments;

@@ -28,7 +28,8 @@ Trajectory parse_trajectory(std::string_view text, std::string name) {
     core::MotorCounts w{};
     for (std::size_t i = 0; i < kColumns.size(); ++i) {
       const std::int64_t v = csv.integer(i);
-      if (v < std::numeric_limits<std::int32_t>::min() || v > std::numeric_limits<std::int32_t>::max())
+      if (v < std::numeric_limits<std::int32_t>::min() ||
+          v > std::numeric_limits<std::int32_t>::max())
         csv.fail_cell(i, "count " + std::to_string(v) + " does not fit a 32-bit motor position");
       w[i] = static_cast<std::int32_t>(v);
     }

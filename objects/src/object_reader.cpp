@@ -4,6 +4,7 @@
 #include <optional>
 #include <sstream>
 #include <stdexcept>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Geometry>
@@ -78,23 +79,6 @@ Eigen::Isometry3d read_pose(const io::ConfigMap& part) {
   return pose;
 }
 
-std::vector<Primitive> read_parts(const io::ConfigMap& root) {
-  std::vector<Primitive> parts;
-  const std::vector<io::ConfigValue> items = root.sequence("parts", /*required=*/true);
-  if (items.empty()) root.get("parts").fail("a compound needs at least one part");
-  for (const io::ConfigValue& item : items) {
-    const io::ConfigMap part = item.as_mapping();
-    const ShapeChoice choice = read_shape_choice(part);
-    if (choice == ShapeChoice::Compound) part.get("shape").fail("parts cannot be compounds");
-    Primitive p;
-    p.kind = to_kind(choice);
-    p.size = read_size(part, p.kind);
-    p.pose = read_pose(part);
-    parts.push_back(p);
-  }
-  return parts;
-}
-
 // Either `mass` (kg) or `density` (kg/m³), exactly one. Returns the density for `volume_m3`.
 double read_density(const io::ConfigMap& map, double volume, const char* what) {
   const bool has_mass = map.has("mass");
@@ -103,6 +87,51 @@ double read_density(const io::ConfigMap& map, double volume, const char* what) {
   if (has_mass) return map.positive("mass") / volume;
   if (has_density) return map.positive("density");
   map.value().fail(std::string(what) + " needs 'mass' (kg) or 'density' (kg/m^3)");
+}
+
+struct Parts {
+  std::vector<Primitive> primitives;
+  std::vector<double> densities_kg_m3;  // per part, or empty: one density for the whole object
+};
+
+// A compound's parts. Either every part gives its own `mass` or `density` (then an object `mass`,
+// if any, scales them to that total, e.g. for a --set) or none does (then the object's mass or
+// density is spread uniformly by volume).
+Parts read_parts(const io::ConfigMap& root) {
+  Parts parts;
+  const std::vector<io::ConfigValue> items = root.sequence("parts", /*required=*/true);
+  if (items.empty()) root.get("parts").fail("a compound needs at least one part");
+  std::size_t with_mass = 0;
+  for (const io::ConfigValue& item : items) {
+    const io::ConfigMap part = item.as_mapping();
+    const ShapeChoice choice = read_shape_choice(part);
+    if (choice == ShapeChoice::Compound) part.get("shape").fail("parts cannot be compounds");
+    Primitive p;
+    p.kind = to_kind(choice);
+    p.size = read_size(part, p.kind);
+    p.pose = read_pose(part);
+    parts.primitives.push_back(p);
+    const bool own_mass = part.has("mass") || part.has("density");
+    if (own_mass) {
+      parts.densities_kg_m3.push_back(read_density(part, volume_m3(p), "a part"));
+      ++with_mass;
+    }
+    if (with_mass > 0 && with_mass != parts.primitives.size()) {
+      item.fail("give every part a mass or density, or none");
+    }
+  }
+  if (with_mass > 0 && root.has("density")) {
+    root.get("density").fail("the parts give their own masses; remove the object's density");
+  }
+  if (with_mass > 0 && root.has("mass")) {  // the parts' masses become weights of the total
+    double total = 0.0;
+    for (std::size_t i = 0; i < parts.primitives.size(); ++i) {
+      total += parts.densities_kg_m3[i] * volume_m3(parts.primitives[i]);
+    }
+    const double factor = root.positive("mass") / total;
+    for (double& density : parts.densities_kg_m3) density *= factor;
+  }
+  return parts;
 }
 
 std::string describe(double v) {
@@ -120,13 +149,16 @@ struct Shell {
   std::vector<Primitive> solid;     // what collides
   std::optional<Primitive> cavity;  // hollow only
   double wall_m = 0.0;
+  std::vector<double> part_densities_kg_m3;  // compound parts with their own masses
 };
 
 Shell read_shell(const io::ConfigMap& root) {
   Shell shell;
   const ShapeChoice choice = read_shape_choice(root);
   if (choice == ShapeChoice::Compound) {
-    shell.outer = read_parts(root);
+    Parts parts = read_parts(root);
+    shell.outer = std::move(parts.primitives);
+    shell.part_densities_kg_m3 = std::move(parts.densities_kg_m3);
   } else {
     Primitive p;
     p.kind = to_kind(choice);
@@ -199,12 +231,18 @@ void read_inner_masses(const io::ConfigMap& root, ObjectSpec& spec) {
 
 void assign_mass_properties(const io::ConfigMap& root, const Shell& shell, ObjectSpec& spec) {
   std::vector<MassProperties> parts;
-  double volume = 0.0;
-  for (const Primitive& p : shell.outer) volume += volume_m3(p);
-  if (shell.cavity) volume -= volume_m3(*shell.cavity);
-  const double density = read_density(root, volume, "an object");
-  for (const Primitive& p : shell.outer) parts.push_back(solid_mass_properties(p, density));
-  if (shell.cavity) parts.push_back(scaled(solid_mass_properties(*shell.cavity, density), -1.0));
+  if (!shell.part_densities_kg_m3.empty()) {
+    for (std::size_t i = 0; i < shell.outer.size(); ++i) {
+      parts.push_back(solid_mass_properties(shell.outer[i], shell.part_densities_kg_m3[i]));
+    }
+  } else {
+    double volume = 0.0;
+    for (const Primitive& p : shell.outer) volume += volume_m3(p);
+    if (shell.cavity) volume -= volume_m3(*shell.cavity);
+    const double density = read_density(root, volume, "an object");
+    for (const Primitive& p : shell.outer) parts.push_back(solid_mass_properties(p, density));
+    if (shell.cavity) parts.push_back(scaled(solid_mass_properties(*shell.cavity, density), -1.0));
+  }
   const MassProperties total = combine(parts);
   spec.mass_kg = total.mass_kg;
   spec.com_m = total.com_m;

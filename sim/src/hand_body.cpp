@@ -329,7 +329,7 @@ void HandBody::build(World& world) {
     auto gear = std::make_unique<btMultiBodyGearConstraint>(
         mb_, proximal_link(f), mb_, distal_link(f), zero, zero, identity, identity);
     gear->finalizeMultiDof();  // its rows are not allocated otherwise
-    // Bullet's gear row: ratio * qdot_A + qdot_B = 0, so -3 gives theta3 = theta2 / 3 (checked
+    // Bullet's gear row: qdot_A + ratio * qdot_B = 0, so -3 gives theta3 = theta2 / 3 (checked
     // by tests/sim/sim_hand_kinematics.cpp).
     gear->setGearRatio(-kin::kDistalRelativeRatio / kin::kProximalRatio);
     gear->setErp(0.2);

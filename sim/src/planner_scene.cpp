@@ -117,7 +117,8 @@ struct ContactScene::Impl {
   std::shared_ptr<fcl::Boxd> distal_box;
   Eigen::Isometry3d proximal_offset;
   Eigen::Isometry3d distal_offset;
-  fcl::DistanceRequestd request;
+  fcl::DistanceRequestd request;             // signed, for penetrating pairs
+  fcl::DistanceRequestd separation_request;  // unsigned, tight tolerance
   mutable std::vector<std::pair<double, std::size_t>> order;  // scratch: lower bound, primitive
   mutable std::uint64_t queries = 0;
   mutable double wall_s = 0.0;
@@ -149,9 +150,14 @@ struct ContactScene::Impl {
         d = sphere_box_distance(box.side, centre, p.sphere_radius_m, &nearest);
         nearest = box_pose * nearest;
       } else {
-        fcl::DistanceResultd result;  // fresh per query: a reused result keeps the old minimum
         const fcl::Transform3d object_tf = object_pose * p.pose;
-        fcl::distance(&box, box_pose, p.geometry.get(), object_tf, request, result);
+        fcl::DistanceResultd result;  // fresh per query: a reused result keeps the old minimum
+        fcl::distance(&box, box_pose, p.geometry.get(), object_tf, separation_request, result);
+        if (!(result.min_distance > 0.0)) {  // unsigned distance says -1 (or 0) when touching
+          result = fcl::DistanceResultd();
+          fcl::distance(&box, box_pose, p.geometry.get(), object_tf, request, result);
+          ++queries;
+        }
         d = result.min_distance;
         nearest = result.nearest_points[0];
       }
@@ -203,6 +209,13 @@ ContactScene::ContactScene(const objects::ObjectSpec& object, const kin::HandGeo
   m.request.enable_nearest_points = true;
   m.request.enable_signed_distance = true;
   m.request.gjk_solver_type = fcl::GST_LIBCCD;
+  // Separated pairs: libccd's GJK with FCL's default tolerance (1e-6) left 4-90 um errors on
+  // box-cylinder pairs (measured); 1e-9 gives sub-micrometre distances. Penetrating pairs: EPA at
+  // 1e-9 trips an assertion inside libfcl, so the depth is asked for at the default tolerance.
+  m.separation_request = m.request;
+  m.separation_request.enable_signed_distance = false;
+  m.separation_request.enable_nearest_points = true;
+  m.separation_request.distance_tolerance = 1e-9;
 }
 
 ContactScene::~ContactScene() = default;

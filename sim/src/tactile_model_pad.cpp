@@ -6,6 +6,7 @@
 #include <stdexcept>
 #include <string>
 
+#include <fcl/narrowphase/collision.h>
 #include <fcl/narrowphase/distance.h>
 #include <fcl/geometry/shape/box.h>
 #include <fcl/geometry/shape/capsule.h>
@@ -18,9 +19,11 @@ namespace fingerbench::sim {
 
 namespace {
 
-// Thickness of the FCL box that stands for a tactel: its top face is the pad surface. Thin, so
-// that an object reaching past the link face still meets it; the exact value is immaterial.
-constexpr double kTactelThickness_m = 0.0005;
+// A tactel is a small FCL sphere at its cell centre on the pad surface: FCL's exact sphere-box,
+// -sphere, -cylinder and -capsule algorithms then give its signed distance in ~0.5 us. (A box
+// cell through GJK/EPA costs ~3 us when apart and ~30 us when penetrating, measured here.) The
+// radius is added back, so the result is the signed distance of the cell centre.
+constexpr double kTactelRadius_m = 1e-4;
 // Fraction of the link face (length and width) a pad may cover.
 constexpr double kPadCoverage = 0.9;
 constexpr double kInfinity = std::numeric_limits<double>::infinity();
@@ -120,37 +123,40 @@ struct PadPressureModel::Geometry {
     }
   }
 
-  // Lower bound on the distance between a sphere (centre c, radius rad) and part j: the gap to the
-  // part's local bounding box. Cheap; used to skip FCL queries that cannot be within range.
-  double lower_bound(std::size_t j, const Eigen::Vector3d& c_world, double rad) const {
-    const Eigen::Vector3d p = world_in_part[j] * c_world;
+  // Lower bound on the signed distance of a point to part j: its gap to the part's local bounding
+  // box. Cheap; used to skip FCL queries that cannot be within range.
+  double lower_bound(std::size_t j, const Eigen::Vector3d& point_world) const {
+    const Eigen::Vector3d p = world_in_part[j] * point_world;
     const Eigen::Vector3d outside = (p.cwiseAbs() - parts[j].half_extent_m).cwiseMax(0.0);
-    return outside.norm() - rad;
+    return outside.norm();
   }
 
-  double signed_distance(std::size_t j, const fcl::Boxd& cell,
-                         const Eigen::Isometry3d& cell_in_world) const {
-    // Only primitive-primitive signed distance with LIBCCD is trustworthy (bullet-fcl-notes 3).
-    fcl::DistanceRequestd request(/*enable_nearest_points=*/false, /*enable_signed_distance=*/true);
+  // Signed distance of a tactel (sphere `tactel` at `centre`) to part j, of the sphere's centre.
+  // Penetration depth from FCL collide (exact for sphere-primitive), else the unsigned distance:
+  // neither needs GJK/EPA. Fresh request results per query (a reused DistanceResult keeps the
+  // minimum of earlier queries; bullet-fcl-notes section 3).
+  double signed_distance(std::size_t j, const fcl::Sphered& tactel,
+                         const Eigen::Vector3d& centre) const {
+    Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+    pose.translation() = centre;
+    fcl::CollisionRequestd contact_request(1, /*enable_contact=*/true);
+    contact_request.gjk_solver_type = fcl::GST_LIBCCD;
+    fcl::CollisionResultd contact;
+    fcl::collide(&tactel, pose, parts[j].shape.get(), part_in_world[j], contact_request, contact);
+    if (contact.isCollision()) return tactel.radius - contact.getContact(0).penetration_depth;
+    fcl::DistanceRequestd request(/*enable_nearest_points=*/false);
     request.gjk_solver_type = fcl::GST_LIBCCD;
-    fcl::DistanceResultd result;  // fresh per query: a reused result keeps the old minimum
-    fcl::distance(&cell, cell_in_world, parts[j].shape.get(), part_in_world[j], request, result);
-    return result.min_distance;
+    fcl::DistanceResultd result;
+    fcl::distance(&tactel, pose, parts[j].shape.get(), part_in_world[j], request, result);
+    // At exactly touching, collide says apart and distance says -1: that is a zero gap.
+    return tactel.radius + std::max(result.min_distance, 0.0);
   }
 };
 
 namespace {
 
-Eigen::Isometry3d cell_pose(const PadGrid& grid, int i, const Eigen::Isometry3d& pad_in_world) {
-  Eigen::Isometry3d t = pad_in_world;
-  t.translate(grid.tactel_centre(i) - Eigen::Vector3d(0.0, 0.0, 0.5 * kTactelThickness_m));
-  return t;
-}
-
-double cell_bounding_radius(const PadGrid& grid) {
-  return 0.5 * std::sqrt(grid.cell_along_m * grid.cell_along_m +
-                         grid.cell_across_m * grid.cell_across_m +
-                         kTactelThickness_m * kTactelThickness_m);
+Eigen::Vector3d tactel_in_world(const PadGrid& grid, int i, const Eigen::Isometry3d& pad_in_world) {
+  return pad_in_world * grid.tactel_centre(i);
 }
 
 }  // namespace
@@ -181,10 +187,11 @@ double PadPressureModel::tactel_signed_distance(const PadGrid& grid, int tactel,
                                                 const Eigen::Isometry3d& object_in_world) const {
   Geometry g = *geometry_;  // const query: place a copy (tests and tools only, not the hot path)
   g.place(object_in_world);
-  const fcl::Boxd cell(grid.cell_along_m, grid.cell_across_m, kTactelThickness_m);
-  const Eigen::Isometry3d pose = cell_pose(grid, tactel, pad_in_world);
+  const fcl::Sphered sphere(kTactelRadius_m);
+  const Eigen::Vector3d centre = tactel_in_world(grid, tactel, pad_in_world);
   double d = kInfinity;
-  for (std::size_t j = 0; j < g.parts.size(); ++j) d = std::min(d, g.signed_distance(j, cell, pose));
+  for (std::size_t j = 0; j < g.parts.size(); ++j)
+    d = std::min(d, g.signed_distance(j, sphere, centre));
   return d;
 }
 
@@ -208,18 +215,17 @@ PadMapInfo PadPressureModel::compute(const PadGrid& grid, const Eigen::Isometry3
   if (distance_m_.size() < static_cast<std::size_t>(n)) distance_m_.resize(static_cast<std::size_t>(n));
   const std::span<double> distance(distance_m_.data(), static_cast<std::size_t>(n));
   std::fill(distance.begin(), distance.end(), kInfinity);
-  const fcl::Boxd cell(grid.cell_along_m, grid.cell_across_m, kTactelThickness_m);
-  const double cell_radius = cell_bounding_radius(grid);
+  const fcl::Sphered sphere(kTactelRadius_m);
 
   // Queries the (tactel, part) pairs whose cheap lower bound lies in (lo, hi]; the two passes
   // therefore never repeat a query.
   const auto query_pass = [&](double lo, double hi) {
     for (int i = 0; i < n; ++i) {
-      const Eigen::Isometry3d pose = cell_pose(grid, i, pad_in_world);
+      const Eigen::Vector3d centre = tactel_in_world(grid, i, pad_in_world);
       for (std::size_t j = 0; j < g.parts.size(); ++j) {
-        const double bound = g.lower_bound(j, pose.translation(), cell_radius);
+        const double bound = g.lower_bound(j, centre);
         if (bound <= lo || bound > hi) continue;
-        const double d = g.signed_distance(j, cell, pose);
+        const double d = g.signed_distance(j, sphere, centre);
         ++info.distance_queries;
         double& di = distance[static_cast<std::size_t>(i)];
         di = std::min(di, d);

@@ -82,7 +82,7 @@ TEST_F(CliReplay, UsageErrorsExitTwo) {
 
 TEST_F(CliReplay, ReplaysTheExampleToAWeakContactStop) {
   const CliResult r = run("replay " + example("cylinder-weak-contact.csv") + " --thresholds " +
-                    example("thresholds-cylinder.yaml"));
+                          example("thresholds-cylinder.yaml"));
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("readjust"), std::string::npos);
   EXPECT_NE(r.out.find("outcome: weak_contact_stop (finger F1)"), std::string::npos) << r.out;
@@ -90,7 +90,7 @@ TEST_F(CliReplay, ReplaysTheExampleToAWeakContactStop) {
 
 TEST_F(CliReplay, JsonOutputIsOneObjectPerLine) {
   const CliResult r = run("replay " + example("cylinder-weak-contact.csv") + " --thresholds " +
-                    example("thresholds-cylinder.yaml") + " --json");
+                          example("thresholds-cylinder.yaml") + " --json");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   std::istringstream lines(r.out);
   std::string line;
@@ -108,9 +108,10 @@ TEST_F(CliReplay, JsonOutputIsOneObjectPerLine) {
 
 TEST_F(CliReplay, OverridesAndTrajectoryFileChangeTheRun) {
   // Without a safety threshold above the final pressure the task does not stop on F1.
-  const CliResult r = run("replay " + example("cylinder-weak-contact.csv") + " --thresholds " +
-                    example("thresholds-cylinder.yaml") +
-                    " --policy paper-no-safety --trajectory " + example("trajectory-cylinder.csv"));
+  const CliResult r =
+      run("replay " + example("cylinder-weak-contact.csv") + " --thresholds " +
+          example("thresholds-cylinder.yaml") + " --policy paper-no-safety --trajectory " +
+          example("trajectory-cylinder.csv"));
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(r.out.find("weak_contact_stop"), std::string::npos) << r.out;
 }
@@ -119,7 +120,7 @@ TEST_F(CliReplay, FileErrorsAreOneLineAndExitOne) {
   const fs::path bad = fs::temp_directory_path() / "fb_cli_bad_thresholds.yaml";
   std::ofstream(bad) << "fingers:\n  F1: {readjust_kpa: 10, safety_kpa: 50, change_kpa: 15}\n";
   const CliResult r = run("replay " + example("cylinder-weak-contact.csv") + " --thresholds '" +
-                    bad.string() + "'");
+                          bad.string() + "'");
   fs::remove(bad);
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_NE(r.err.find(bad.string() + ":2:"), std::string::npos) << r.err;

@@ -70,7 +70,9 @@ TEST(Config, ErrorsNameFileLineColumnAndKey) {
             "cube.yaml:9:10: key 'inner.count': value 2 is out of range: must be >= 3 and <= 9");
   EXPECT_EQ(error_of([&] { root.boolean("shape"); }),
             "cube.yaml:5:8: key 'shape': expected true or false, got 'box'");
-  EXPECT_EQ(error_of([&] { root.choice("shape", std::vector<std::string_view>{"sphere", "cyl"}); }),
+  EXPECT_EQ(error_of([&] {
+              root.choice("shape", std::vector<std::string_view>{"sphere", "cyl"});
+            }),
             "cube.yaml:5:8: key 'shape': 'box' is not one of: sphere, cyl");
   EXPECT_EQ(error_of([&] { root.sequence("tags")[0].as_number(); }),
             "cube.yaml:10:8: key 'tags[0]': expected a number, got 'a'");
@@ -91,7 +93,8 @@ TEST(Config, RejectsNonFiniteAndMalformedNumbers) {
             "n.yaml:1:4: key 'a': expected a finite number, got '.nan'");
   EXPECT_EQ(error_of([&] { root.number("b"); }),
             "n.yaml:2:4: key 'b': expected a finite number, got '.inf'");
-  EXPECT_EQ(error_of([&] { root.number("c"); }), "n.yaml:3:4: key 'c': expected a number, got '1.5x'");
+  EXPECT_EQ(error_of([&] { root.number("c"); }),
+            "n.yaml:3:4: key 'c': expected a number, got '1.5x'");
   EXPECT_EQ(error_of([&] { root.integer("d"); }),
             "n.yaml:4:4: key 'd': expected an integer, got '2.5'");
   EXPECT_NE(error_of([&] { root.number("e"); }).find("key 'e': expected a number, got nothing"),
@@ -142,8 +145,9 @@ TEST(Config, OverrideErrorsNameTheOverride) {
   EXPECT_EQ(error_of([&] { root.number("mass_kg"); }),
             "--set mass_kg=heavy: key 'mass_kg': expected a number, got 'heavy'");
   // A value below an overridden sub-tree came from that override.
-  EXPECT_EQ(error_of([&] { root.mapping("inner").positive("radius_m"); }),
-            "--set inner={radius_m: -1}: key 'inner.radius_m': value -1 is out of range: must be > 0");
+  EXPECT_EQ(
+      error_of([&] { root.mapping("inner").positive("radius_m"); }),
+      "--set inner={radius_m: -1}: key 'inner.radius_m': value -1 is out of range: must be > 0");
   // Values the override did not touch still point into the file.
   EXPECT_EQ(error_of([&] { root.number("name"); }),
             "cube.yaml:1:7: key 'name': expected a number, got 'cube'");
@@ -168,8 +172,7 @@ TEST(Config, MalformedOverridesAreRejected) {
 
 TEST(Config, PrefixedOverridesApplyToASubTree) {
   ConfigDocument doc = ConfigDocument::load_string(kObject, "cube.yaml");
-  const std::vector<std::string> sets{"object.mass_kg=0.9", "scenario.seed=3",
-                                      "object.friction=x"};
+  const std::vector<std::string> sets{"object.mass_kg=0.9", "scenario.seed=3", "object.friction=x"};
   doc.apply_overrides(sets, "object.");
   const ConfigMap root = doc.root();
   EXPECT_DOUBLE_EQ(root.number("mass_kg"), 0.9);
@@ -179,8 +182,9 @@ TEST(Config, PrefixedOverridesApplyToASubTree) {
 }
 
 TEST(Config, ParseErrorsAndMissingFiles) {
-  EXPECT_EQ(error_of([] { ConfigDocument::load_string("a: [1, 2\nb: 3\n", "bad.yaml"); })
-                .rfind("bad.yaml:", 0),
+  EXPECT_EQ(error_of([] {
+              ConfigDocument::load_string("a: [1, 2\nb: 3\n", "bad.yaml");
+            }).rfind("bad.yaml:", 0),
             0u);
   EXPECT_EQ(error_of([] { ConfigDocument::load_file("/nonexistent/x.yaml"); }),
             "/nonexistent/x.yaml: cannot read the file");

@@ -89,7 +89,8 @@ TEST(Replay, WeakContactStopsAfterTheIncrementsAreSpent) {
   const auto policy = core::make_policy("paper", thresholds());
   const Trajectory trajectory(20, core::MotorCounts{});
   CountingSink sink;
-  const ReplayResult r = replay_log(log, *policy, trajectory, sink, {.initial_torque_nm = {1, 1, 1}});
+  const ReplayResult r =
+      replay_log(log, *policy, trajectory, sink, {.initial_torque_nm = {1, 1, 1}});
   EXPECT_EQ(r.outcome.end, core::TaskEnd::WeakContactStop);
   EXPECT_EQ(r.outcome.finger, 2);
   EXPECT_EQ(r.outcome.readjustments[1], 3u);

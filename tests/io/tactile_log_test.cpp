@@ -17,10 +17,11 @@ std::string header_of(const core::TactileLayout& layout, bool with_seq = true) {
 }
 
 // A data row: time, seq, then `value` in every tactel except `special` at index `at`.
-std::string row(double t, int seq, std::size_t tactels, std::string value = "0",
-                std::size_t at = 0, std::string special = "") {
+std::string row(double t, int seq, std::size_t tactels, std::string value = "0", std::size_t at = 0,
+                std::string special = "") {
   std::string r = std::to_string(t) + "," + std::to_string(seq);
-  for (std::size_t i = 0; i < tactels; ++i) r += "," + (i == at && !special.empty() ? special : value);
+  for (std::size_t i = 0; i < tactels; ++i)
+    r += "," + (i == at && !special.empty() ? special : value);
   return r + "\n";
 }
 
@@ -92,7 +93,8 @@ TEST(TactileLog, RoundTripIsBitExact) {
 
 TEST(TactileLog, HeaderErrors) {
   const core::TactileLayout pps = core::TactileLayout::pps_robotouch();
-  EXPECT_EQ(error_of("t,seq,a\n"), "log.csv:1:1: the first column of a tactile log must be 'time_s'");
+  EXPECT_EQ(error_of("t,seq,a\n"),
+            "log.csv:1:1: the first column of a tactile log must be 'time_s'");
   EXPECT_EQ(error_of("time_s,seq,a,b\n"),
             "log.csv:1: the header has 2 tactel columns; a tactile log needs 162 (pps_robotouch) "
             "or 96 (bh8_280)");
@@ -100,8 +102,9 @@ TEST(TactileLog, HeaderErrors) {
   h.replace(h.find("F2-outer[3]"), 11, "F2-outer[9]");
   const std::string msg = error_of(h);
   EXPECT_NE(msg.find("log.csv:1:"), std::string::npos) << msg;
-  EXPECT_NE(msg.find("expected column 'F2-outer[3]' of the pps_robotouch layout, got 'F2-outer[9]'"),
-            std::string::npos)
+  EXPECT_NE(
+      msg.find("expected column 'F2-outer[3]' of the pps_robotouch layout, got 'F2-outer[9]'"),
+      std::string::npos)
       << msg;
 }
 

@@ -49,7 +49,8 @@ TEST(ThresholdsFile, ReadsValuesAndDefaults) {
 }
 
 TEST(ThresholdsFile, OverridesApply) {
-  const core::Thresholds t = parse(kCylinder, {"fingers.F1.readjust_kpa=12", "torque_increment_nm=0.05"});
+  const core::Thresholds t =
+      parse(kCylinder, {"fingers.F1.readjust_kpa=12", "torque_increment_nm=0.05"});
   EXPECT_DOUBLE_EQ(t.finger[0].readjust_kpa, 12.0);
   EXPECT_DOUBLE_EQ(t.torque_increment_nm, 0.05);
 }
@@ -103,9 +104,8 @@ TEST(ThresholdsFile, WriteThenReadIsIdentical) {
 }
 
 TEST(ThresholdsFile, ShippedCylinderExampleIsThePapers) {
-  const core::Thresholds t =
-      read_thresholds_file(std::filesystem::path(FINGERBENCH_SOURCE_DIR) / "examples" /
-                           "thresholds-cylinder.yaml");
+  const core::Thresholds t = read_thresholds_file(std::filesystem::path(FINGERBENCH_SOURCE_DIR) /
+                                                  "examples" / "thresholds-cylinder.yaml");
   EXPECT_EQ(t.finger[0].readjust_kpa, 10.0);
   EXPECT_EQ(t.finger[1].readjust_kpa, 10.0);
   EXPECT_EQ(t.finger[2].readjust_kpa, 20.0);

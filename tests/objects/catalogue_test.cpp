@@ -290,7 +290,7 @@ TEST(Catalogue, PartPosesUseRollPitchYawAndTiltThePrincipalAxes) {
   EXPECT_TRUE(spec.inertia_axes.isApprox(rz, 1e-9)) << spec.inertia_axes;
   EXPECT_NEAR(spec.inertia_diag_kgm2.x(), (0.1 * 0.1 + 0.02 * 0.02) / 12, 1e-12);
   EXPECT_NEAR(spec.com_m.x(), 0.01, 1e-15);
-  // Roll about x: a capsule rolled by pi/2 lies along -y... its axis is R * z = (0, -1, 0).
+  // Roll about x by pi/2 turns the capsule axis z into R z = (0, -1, 0).
   const std::string rolled =
       "name: c\ndescription: d\nshape: compound\nparts:\n"
       "  - shape: capsule\n    size: {radius: 0.01, cylinder_length: 0.05}\n"
@@ -316,4 +316,37 @@ TEST(Catalogue, HollowCylinderInnerMassAndShell) {
   const std::vector<std::string> into_wall = {"inner_masses.0.start_position=[0.03, 0, -0.03]"};
   const std::string message = error_of([&] { fo::load_object("rattle-tin", into_wall); });
   EXPECT_NE(message.find("--set inner_masses.0.start_position"), std::string::npos) << message;
+}
+
+TEST(Catalogue, CompoundPartsGiveAllOrNoMasses) {
+  const std::string two_parts =
+      "name: dumbbell\ndescription: d\nshape: compound\nparts:\n"          // 1-4
+      "  - shape: box\n    size: {x: 0.1, y: 0.1, z: 0.1}\n    mass: 1\n"  // 5-7
+      "  - shape: box\n    size: {x: 0.1, y: 0.1, z: 0.1}\n"               // 8-9
+      "    pose: {xyz: [0.3, 0, 0]}\n    density: 3000\n"                  // 10-11
+      "friction: 0.5\n";                                                   // 12
+  const fo::ObjectSpec spec = fo::load_object_string(two_parts, "dumbbell");
+  EXPECT_DOUBLE_EQ(spec.mass_kg, 4.0);
+  EXPECT_NEAR(spec.com_m.x(), 0.3 * 3.0 / 4.0, 1e-12);
+  // Parallel axis about y: 2 boxes' own 2·(m (a²+c²)/12) + Σ m d², d = 0.225 and 0.075.
+  const double own = (1.0 + 3.0) * (0.01 + 0.01) / 12;
+  EXPECT_NEAR(spec.inertia_diag_kgm2.y(), own + 1.0 * 0.225 * 0.225 + 3.0 * 0.075 * 0.075, 1e-12);
+
+  std::string mixed = two_parts;
+  mixed.replace(mixed.find("    density: 3000\n"), 18, "");
+  const std::string m1 = error_of([&] { fo::load_object_string(mixed, "mixed"); });
+  EXPECT_NE(m1.find("mixed:8:"), std::string::npos) << m1;
+  EXPECT_NE(m1.find("parts"), std::string::npos) << m1;
+
+  // An object mass scales the parts' masses to that total, keeping their ratio (and the COM).
+  const std::vector<std::string> total = {"object.mass=2"};
+  const fo::ObjectSpec scaled = fo::load_object_string(two_parts, "scaled", total);
+  EXPECT_DOUBLE_EQ(scaled.mass_kg, 2.0);
+  EXPECT_NEAR(scaled.com_m.x(), spec.com_m.x(), 1e-12);
+  EXPECT_NEAR(scaled.inertia_diag_kgm2.y(), spec.inertia_diag_kgm2.y() / 2, 1e-12);
+
+  const std::string both = two_parts + "density: 2\n";
+  const std::string m2 = error_of([&] { fo::load_object_string(both, "both"); });
+  EXPECT_NE(m2.find("both:13:"), std::string::npos) << m2;
+  EXPECT_NE(m2.find("key 'density'"), std::string::npos) << m2;
 }

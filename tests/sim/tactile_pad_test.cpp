@@ -194,8 +194,6 @@ TEST(TactilePad, FarTactelsAreCulledBeforeAnyQuery) {
 
 TEST(TactilePad, CylinderAcrossThePadLightsARowBand) {
   // The cylinder's axis along the pad's y (as when fingers wrap a tin): pressure varies along x
-  // only, peaking at the row under the axis. (GJK on the curved cylinder is good to a few um,
-  // hence the 0.5 % tolerance across a row.)
   const PadGrid grid = fb::sim::pad_grid({}, kInner);
   const double radius = 0.033;
   PadPressureModel model(one_shape(fb::objects::ShapeKind::Cylinder, {radius, 0.0, 0.12}), {});
@@ -209,7 +207,7 @@ TEST(TactilePad, CylinderAcrossThePadLightsARowBand) {
   for (int row = 0; row < grid.rows; ++row)
     for (int col = 1; col < grid.cols; ++col)
       EXPECT_NEAR(kpa[static_cast<std::size_t>(row * grid.cols + col)],
-                  kpa[static_cast<std::size_t>(row * grid.cols)], 5e-3 * kpa[argmax(kpa)]);
+                  kpa[static_cast<std::size_t>(row * grid.cols)], 1e-6 * kpa[argmax(kpa)]);
   EXPECT_EQ(argmax(kpa) / 4, 3u);
   EXPECT_GT(kpa[3 * 4], kpa[1 * 4]);
   EXPECT_GT(kpa[3 * 4], kpa[5 * 4]);

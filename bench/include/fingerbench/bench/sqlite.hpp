@@ -61,6 +61,7 @@ class Statement {
   std::string text(int column) const;  // "" for NULL
   int column_count() const;
   std::string column_name(int column) const;
+  sqlite3_stmt* handle() const { return stmt_; }
 
  private:
   const Database* db_;

@@ -28,8 +28,8 @@
 #include <utility>
 #include <vector>
 
-#include <Eigen/Core>
 #include <yaml-cpp/yaml.h>
+#include <Eigen/Core>
 
 namespace fingerbench::io {
 
@@ -40,8 +40,8 @@ class ConfigError : public std::runtime_error {
 
 // One parsed `--set key=value`: key split at '.', value parsed as YAML (scalar or flow).
 struct ConfigOverride {
-  std::string text;                // as given, for messages: "a.b=0.35"
-  std::vector<std::string> keys;   // {"a", "b"}
+  std::string text;               // as given, for messages: "a.b=0.35"
+  std::vector<std::string> keys;  // {"a", "b"}
   YAML::Node value;
 };
 // Throws ConfigError("--set TEXT: ...") when TEXT is not KEY=VALUE.
@@ -69,7 +69,7 @@ class ConfigValue {
   bool is_null() const { return !node_ || node_.IsNull(); }
   double as_number() const;  // finite
   std::int64_t as_integer() const;
-  bool as_bool() const;      // true / false only
+  bool as_bool() const;  // true / false only
   std::string as_string() const;
   Eigen::Vector3d as_vector3() const;  // [x, y, z], finite
   ConfigMap as_mapping() const;
@@ -120,8 +120,7 @@ class ConfigMap {
   std::size_t choice(std::string_view key, std::span<const std::string_view> names,
                      std::optional<std::size_t> fallback = std::nullopt) const;
   template <class E>
-  E enumeration(std::string_view key,
-                std::initializer_list<std::pair<std::string_view, E>> options,
+  E enumeration(std::string_view key, std::initializer_list<std::pair<std::string_view, E>> options,
                 std::optional<E> fallback = std::nullopt) const;
   Eigen::Vector3d vector3(std::string_view key,
                           std::optional<Eigen::Vector3d> fallback = std::nullopt) const;

@@ -5,10 +5,13 @@
 // rate (30 Hz, the caller's clock), never at every physics step.
 //
 // Why geometry: Bullet reports 1-4 contact points per pair, which lights one or two tactels
-// (bullet-fcl-notes.md section 2). Here every tactel is a thin FCL box on the pad surface; its
-// signed distance to the object's primitives (FCL, GST_LIBCCD, primitive-primitive only) feeds a
-// compliant-layer law that gives the SHAPE of the pad's pressure profile, and the profile is
-// scaled so that the pad's total force sum(p * A) equals Bullet's normal force on the pad's link.
+// (bullet-fcl-notes.md section 2). Here every tactel is a small FCL sphere at its cell centre on
+// the pad surface; its signed distance to the object's primitives (FCL primitive-primitive, with
+// FCL's exact sphere-box/sphere/cylinder/capsule algorithms, no GJK/EPA) feeds a compliant-layer
+// law that gives the SHAPE of the pad's pressure profile, and the profile is scaled so that the
+// pad's total force sum(p * A) equals Bullet's normal force on the pad's link. Culling: pads
+// with no Bullet force make no query; tactels whose gap to a primitive's bounding box exceeds the
+// layer make none either.
 #include <cstddef>
 #include <cstdint>
 #include <memory>
@@ -83,7 +86,8 @@ class PadPressureModel {
                      const Eigen::Isometry3d& object_in_world, double normal_force_n,
                      std::span<double> pressures_kpa);
 
-  // Signed distance (m) from the cell of tactel i to the object, over all primitives (FCL).
+  // Signed distance (m, < 0 inside) from the centre of tactel i to the object: the minimum over
+  // its primitives (FCL). For tests and tools; not the hot path.
   double tactel_signed_distance(const PadGrid& grid, int tactel,
                                 const Eigen::Isometry3d& pad_in_world,
                                 const Eigen::Isometry3d& object_in_world) const;

@@ -1,0 +1,68 @@
+#pragma once
+// Runs a sweep: its trials on N worker threads, each trial independent (the trial function builds
+// its own world), results committed by this thread, the store's only writer, as they arrive.
+// Rows are keyed by the trial's index in the plan, so the database does not depend on N or on
+// completion order.
+#include <atomic>
+#include <cstddef>
+#include <filesystem>
+#include <functional>
+#include <ostream>
+#include <string>
+#include <vector>
+
+#include "fingerbench/bench/results_store.hpp"
+#include "fingerbench/bench/sweep_file.hpp"
+#include "fingerbench/bench/sweep_plan.hpp"
+#include "fingerbench/sim/trial.hpp"
+
+namespace fingerbench::bench {
+
+// Must be safe to call from several threads at once (sim::run_trial is).
+using TrialFunction = std::function<sim::TrialResult(const sim::TrialRequest&)>;
+
+struct RunOptions {
+  int jobs = 1;
+  Shard shard;
+  std::ostream* progress = nullptr;         // none when null
+  bool live_progress = false;               // '\r' updates (a terminal) vs one line per 10 %
+  const std::atomic<bool>* cancel = nullptr;  // set (e.g. by SIGINT): stop taking new trials
+};
+
+struct RunStats {
+  std::size_t in_shard = 0;       // trials of the plan in this shard
+  std::size_t already_stored = 0;  // skipped: their id was in the database
+  std::size_t ran = 0;            // run and committed now
+  bool interrupted = false;
+  double wall_s = 0.0;
+  double db_write_s = 0.0;        // time inside ResultsStore::write_trials
+  double trial_wall_s = 0.0;      // sum of the trials' own wall times (TrialResult::wall_time_s)
+};
+
+// Runs the plan's trials of `options.shard` that `store` does not hold yet. A trial that throws
+// stops the sweep: running trials finish and are committed, then the exception is rethrown with
+// the trial's index and overrides.
+RunStats run_trials(const SweepPlan& plan, const TrialFunction& trial, ResultsStore& store,
+                    std::int64_t experiment_id, const RunOptions& options);
+
+// Everything `fingerbench sweep` does after parsing its arguments.
+struct SweepJob {
+  std::filesystem::path sweep_file;
+  std::vector<std::string> sets;  // extra base overrides ("KEY=VALUE")
+  std::filesystem::path out;
+  bool resume = false;  // continue `out` if it exists (it must hold the same plan)
+  RunOptions run;
+};
+
+struct SweepJobResult {
+  RunStats stats;
+  std::string status;  // "completed" or "interrupted"
+  std::size_t plan_trials = 0;
+};
+
+// Loads and validates the sweep (nothing is written if that fails), creates or resumes the
+// database, records an experiments row with provenance, runs the trials, closes the row.
+SweepJobResult execute_sweep(const SweepJob& job, const TrialFunction& trial,
+                             const RequestValidator& validate);
+
+}  // namespace fingerbench::bench

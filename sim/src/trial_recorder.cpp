@@ -1,0 +1,82 @@
+#include "fingerbench/sim/trial_recorder.hpp"
+
+#include <algorithm>
+#include <limits>
+
+namespace fingerbench::sim {
+
+TrialRecorder::TrialRecorder(Scene& scene, SimHand& hand, bool record_series, double rate_hz)
+    : scene_(scene), hand_(hand), record_series_(record_series), period_s_(1.0 / rate_hz) {
+  events_.reserve(1 << 14);
+  if (record_series_) series_.reserve(1 << 13);
+  min_kpa_.fill(std::numeric_limits<double>::infinity());
+  max_kpa_.fill(0.0);
+  next_sample_s_ = scene_.time_s();
+  listener_ = scene_.add_step_listener([this] {
+    if (scene_.time_s() + 1e-12 >= next_sample_s_) {
+      sample();
+      next_sample_s_ += period_s_;
+    }
+  });
+}
+
+TrialRecorder::~TrialRecorder() { scene_.remove_step_listener(listener_); }
+
+void TrialRecorder::on_event(const core::Event& e) noexcept {
+  // Reserved up front; a very long task may still grow it (outside the policy's own tick).
+  try {
+    events_.push_back(e);
+  } catch (...) {
+  }
+}
+
+void TrialRecorder::begin_task() {
+  counting_ = true;
+  for (int f = 1; f <= core::kFingerCount; ++f)
+    touching_[static_cast<std::size_t>(f - 1)] = scene_.finger_touching(f);
+}
+
+void TrialRecorder::after_tick(const core::TaskOutcome& so_far) {
+  for (std::size_t f = 0; f < core::kFingerCount; ++f) {
+    min_kpa_[f] = std::min(min_kpa_[f], so_far.pressures_kpa[f]);
+    max_kpa_[f] = std::max(max_kpa_[f], so_far.pressures_kpa[f]);
+  }
+}
+
+void TrialRecorder::sample() {
+  if (counting_) {
+    for (int f = 1; f <= core::kFingerCount; ++f) {
+      const auto i = static_cast<std::size_t>(f - 1);
+      const bool now = scene_.finger_touching(f);
+      if (touching_[i] && !now) ++breaks_[i];
+      touching_[i] = now;
+    }
+  }
+  if (!record_series_) return;
+  SeriesSample s;
+  s.time_s = scene_.time_s();
+  s.counts = hand_.positions();
+  s.max_pressure_kpa =
+      core::finger_max_pressure(hand_.tactile_layout(), hand_.tactile().pressures_kpa);
+  const Eigen::Isometry3d pose = scene_.object_pose();
+  const Eigen::Quaterniond q(pose.linear());
+  s.object_pose = {pose.translation().x(),
+                   pose.translation().y(),
+                   pose.translation().z(),
+                   q.w(),
+                   q.x(),
+                   q.y(),
+                   q.z()};
+  s.phase = phase_;
+  series_.push_back(std::move(s));
+}
+
+void TrialRecorder::fill_metrics(TrialMetrics& m) const {
+  m.contact_breaks = breaks_;
+  for (std::size_t f = 0; f < core::kFingerCount; ++f) {
+    m.min_pressure_kpa[f] = std::isfinite(min_kpa_[f]) ? min_kpa_[f] : 0.0;
+    m.max_pressure_kpa[f] = max_kpa_[f];
+  }
+}
+
+}  // namespace fingerbench::sim
