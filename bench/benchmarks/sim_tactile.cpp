@@ -93,6 +93,28 @@ void BM_TactileFrameCylinder(benchmark::State& state) {
 }
 BENCHMARK(BM_TactileFrameCylinder)->Unit(benchmark::kMicrosecond);
 
+// Worst case: Bullet force on all seven pads, so the pads off the tin run the fallback pass too.
+void BM_TactileFrameAllPadsForced(benchmark::State& state) {
+  const fb::sim::TactileModelConfig config = noisy_config();
+  const CylinderGrasp g = make_grasp(config);
+  const std::vector<double> forces(g.layout.pads().size(), kLinkForce_n);
+  fb::sim::TactileModel model(g.layout, g.hand, g.object, config);
+  fb::core::TactileFrame frame(g.layout.tactel_count());
+  const fb::sim::ContactState contact{g.joints, Eigen::Isometry3d::Identity(), g.object_pose,
+                                      forces};
+  double t = 0.0;
+  std::uint64_t seq = 0;
+  for (auto _ : state) {
+    model.sample(contact, t, seq++, frame);
+    benchmark::DoNotOptimize(frame.pressures_kpa.data());
+    t += 1.0 / 30.0;
+  }
+  int queries = 0;
+  for (const fb::sim::PadMapInfo& info : model.last_pad_info()) queries += info.distance_queries;
+  state.counters["fcl_queries"] = queries;
+}
+BENCHMARK(BM_TactileFrameAllPadsForced)->Unit(benchmark::kMicrosecond);
+
 void BM_SensorModelFrame(benchmark::State& state) {
   fb::sim::SensorModel sensor(162, noisy_config().sensor);
   std::vector<double> ideal(162);

@@ -109,9 +109,13 @@ int run_replay(int argc, char** argv) {
   parser.option("--initial-torque", "NM", "torque limit of every finger at the start",
                 std::string("0"));
   parser.flag("--json", "print one JSON object per line instead of a table");
-  parser.epilog(
-      "example:\n  fingerbench replay examples/cylinder-weak-contact.csv \\\n"
-      "      --thresholds examples/thresholds-cylinder.yaml");
+  std::string epilog = "policies:\n";
+  for (const core::PolicyInfo& p : core::policy_catalogue())
+    epilog.append("  ").append(p.name).append(": ").append(p.summary).append("\n");
+  epilog +=
+      "\nexample:\n  fingerbench replay examples/cylinder-weak-contact.csv \\\n"
+      "      --thresholds examples/thresholds-cylinder.yaml";
+  parser.epilog(epilog);
   const Args args = parser.parse(argc, argv);
 
   const core::Thresholds thresholds =

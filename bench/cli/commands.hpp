@@ -10,6 +10,8 @@
 namespace fingerbench::cli {
 
 int run_replay(int argc, char** argv);
+int run_plan(int argc, char** argv);
 int run_run(int argc, char** argv);
+int run_hw(int argc, char** argv);
 
 }  // namespace fingerbench::cli

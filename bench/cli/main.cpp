@@ -23,6 +23,8 @@ struct Subcommand {
 constexpr Subcommand kSubcommands[] = {
     {"replay", "feed a recorded tactile log through a policy and print its decisions", run_replay},
     {"run", "run one trial of a scenario in simulation (series, summary, figure)", run_run},
+    {"plan", "plan an in-hand object motion and write the finger trajectory CSV", run_plan},
+    {"hw", "the BH8-280 over SocketCAN: hw run, hw replay LOG, hw loop-timing", run_hw},
 };
 
 void print_help(std::ostream& out) {

@@ -172,11 +172,6 @@ std::string join_keys(const std::vector<std::string>& keys) {
   return joined;
 }
 
-[[noreturn]] void rethrow_at(const SourceLocation& where, const std::string& key,
-                             const std::exception& e) {
-  throw io::ConfigError(where.str() + ": key '" + key + "': " + e.what());
-}
-
 }  // namespace
 
 SweepSpec parse_sweep(std::string_view text, const std::string& source_name,
@@ -227,38 +222,60 @@ void validate_sweep(const SweepSpec& spec, const RequestValidator& validate) {
   if (!validate) return;
   const std::uint64_t seed = spec.seeds.empty() ? derived_seeds(spec.seed, 1).front()
                                                 : spec.seeds.front();
-  auto check = [&](const SweepSpec& s, const AxisPoint& point, const SourceLocation& where,
-                   const std::string& key) {
-    const AxisPoint* points[] = {&point};
+  // The message of validating base + these points, empty when valid.
+  auto problem = [&](const SweepSpec& s, std::span<const AxisPoint* const> points) {
     try {
       validate(compose_request(s, points, seed));
     } catch (const std::exception& e) {
-      rethrow_at(where, key, e);
+      return std::string(e.what());
     }
+    return std::string();
+  };
+  auto fail_at = [](const SourceLocation& where, const std::string& key, const std::string& what) {
+    throw io::ConfigError(where.str() + ": key '" + key + "': " + what);
   };
 
   // The scenario alone, then each base assignment alone, then the whole base.
   SweepSpec bare = spec;
   bare.base.clear();
-  check(bare, {}, spec.scenario_where, "scenario");
-  for (const auto& a : spec.base) check(bare, {a}, a.where, a.key);
-  check(spec, {}, spec.scenario_where, "base");
+  if (auto e = problem(bare, {}); !e.empty()) fail_at(spec.scenario_where, "scenario", e);
+  for (const auto& a : spec.base) {
+    const AxisPoint single{a};
+    const AxisPoint* points[] = {&single};
+    if (auto e = problem(bare, points); !e.empty()) fail_at(a.where, a.key, e);
+  }
+  if (auto e = problem(spec, {}); !e.empty()) fail_at(spec.scenario_where, "base", e);
 
-  std::set<std::pair<std::string, std::string>> checked;  // (key, value) already validated alone
+  // Every combination of axis points (seeds aside), so that values valid only together (an
+  // object and its own size keys) are judged together. On a failure, the culprit is the first
+  // assignment that fails on its own, else the whole combination.
+  std::vector<std::vector<AxisPoint>> axes;
+  std::size_t combinations = 1;
   for (std::size_t i = 0; i < spec.axes.size(); ++i) {
-    const auto points = axis_points(spec.axes[i], spec.seed, i);
-    const auto& axis_where =
-        std::visit([](const auto& a) -> const SourceLocation& { return a.where; }, spec.axes[i]);
-    const auto n = std::min(points.size(), kMaxValidatedPointsPerAxis);
-    for (std::size_t p = 0; p < n; ++p) {
-      for (const auto& a : points[p]) {
-        if (checked.emplace(a.key, a.value).second) check(spec, {a}, a.where, a.key);
+    axes.push_back(axis_points(spec.axes[i], spec.seed, i));
+    combinations *= axes.back().size();
+  }
+  combinations = std::min(combinations, kMaxValidatedCombinations);
+  std::vector<std::size_t> odometer(axes.size(), 0);
+  std::vector<const AxisPoint*> points(axes.size());
+  for (std::size_t c = 0; c < combinations; ++c) {
+    for (std::size_t a = 0; a < axes.size(); ++a) points[a] = &axes[a][odometer[a]];
+    if (auto e = problem(spec, points); !e.empty()) {
+      std::string keys;
+      for (const auto* point : points) {
+        for (const auto& a : *point) {
+          const AxisPoint single{a};
+          const AxisPoint* one[] = {&single};
+          if (auto alone = problem(spec, one); !alone.empty()) fail_at(a.where, a.key, alone);
+          keys += (keys.empty() ? "" : ", ") + a.key;
+        }
       }
-      if (points[p].size() > 1) {
-        std::string keys;
-        for (const auto& a : points[p]) keys += (keys.empty() ? "" : ", ") + a.key;
-        check(spec, points[p], axis_where, keys);
-      }
+      const auto& where = points.empty() ? spec.scenario_where : points.front()->front().where;
+      fail_at(where, keys, "this combination is invalid: " + e);
+    }
+    for (std::size_t a = axes.size(); a-- > 0;) {
+      if (++odometer[a] < axes[a].size()) break;
+      odometer[a] = 0;
     }
   }
 }

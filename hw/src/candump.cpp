@@ -146,7 +146,9 @@ std::vector<CandumpRecord> parse_candump(std::string_view text, std::string_view
     bool blank = true;
     for (const char c : line)
       if (c != ' ' && c != '\r' && c != '\t') blank = false;
-    if (!blank) out.push_back(parse_candump_line(line, source, line_no));
+    if (blank) continue;
+    out.push_back(parse_candump_line(line, source, line_no));
+    out.back().line = line_no;
   }
   return out;
 }

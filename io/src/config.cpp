@@ -196,11 +196,19 @@ std::vector<ConfigValue> ConfigValue::as_sequence() const {
 ConfigMap::ConfigMap(const ConfigValue& value) : self_(value) {
   const YAML::Node& n = value.node();
   if (n && !n.IsNull() && !n.IsMap()) value.fail("expected a mapping, got " + describe(n));
-  state_ = std::make_shared<detail::MapState>();
-  state_->node = n;
-  state_->path = value.path();
-  // Register with the mapping this one was read from, so that its finish() covers us too.
-  if (const auto& parent = value.parent_) parent->children.push_back(state_);
+  // Register with the mapping this one was read from, so that its finish() covers us too; a
+  // mapping read twice shares one record of known keys.
+  const auto& parent = value.parent_;
+  if (parent) {
+    for (const auto& child : parent->children)
+      if (child->path == value.path()) state_ = child;
+  }
+  if (!state_) {
+    state_ = std::make_shared<detail::MapState>();
+    state_->node = n;
+    state_->path = value.path();
+    if (parent) parent->children.push_back(state_);
+  }
 }
 
 bool ConfigMap::has(std::string_view key) const { return find(key).has_value(); }

@@ -66,8 +66,8 @@ Eigen::Isometry3d pose_at(const Eigen::Isometry3d& start, const ObjectPath& path
   Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
   pose.translation() = start.translation() + fraction * path.translation_m;
   // Rotation about an axis through the object's reference point, axes of the palm frame.
-  pose.linear() = Eigen::AngleAxisd(fraction * path.rotation_rad, axis).toRotationMatrix() *
-                  start.linear();
+  pose.linear() =
+      Eigen::AngleAxisd(fraction * path.rotation_rad, axis).toRotationMatrix() * start.linear();
   return pose;
 }
 
@@ -184,7 +184,8 @@ Plan plan_path(const objects::ObjectSpec& object, const Grasp& grasp, const Obje
       const double counts = static_cast<double>(grasp.counts[k]) + w.touch_counts[k] - touch0[k] +
                             std::round(accumulated_error[k]);
       // A command beyond the joint range is clipped, as the puck would.
-      w.counts[k] = static_cast<std::int32_t>(std::clamp(counts, 0.0, static_cast<double>(max_counts)));
+      w.counts[k] =
+          static_cast<std::int32_t>(std::clamp(counts, 0.0, static_cast<double>(max_counts)));
     }
     contacts_at(w);
     plan.waypoints.push_back(w);

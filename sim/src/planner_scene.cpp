@@ -26,8 +26,8 @@ namespace kin = core::kinematics;
 
 struct PlacedPrimitive {
   std::shared_ptr<fcl::CollisionGeometryd> geometry;
-  Eigen::Isometry3d pose;      // in the object frame
-  double sphere_radius_m = 0;  // > 0: a sphere, measured in closed form (see box_distance)
+  Eigen::Isometry3d pose;        // in the object frame
+  double sphere_radius_m = 0;    // > 0: a sphere, measured in closed form (see box_distance)
   double bounding_radius_m = 0;  // of a sphere about pose's origin that holds the primitive
 };
 
@@ -117,8 +117,8 @@ struct ContactScene::Impl {
   std::shared_ptr<fcl::Boxd> distal_box;
   Eigen::Isometry3d proximal_offset;
   Eigen::Isometry3d distal_offset;
-  fcl::DistanceRequestd request;             // signed, for penetrating pairs
-  fcl::DistanceRequestd separation_request;  // unsigned, tight tolerance
+  fcl::DistanceRequestd request;                              // signed, for penetrating pairs
+  fcl::DistanceRequestd separation_request;                   // unsigned, tight tolerance
   mutable std::vector<std::pair<double, std::size_t>> order;  // scratch: lower bound, primitive
   mutable std::uint64_t queries = 0;
   mutable double wall_s = 0.0;
@@ -132,9 +132,8 @@ struct ContactScene::Impl {
     const double box_radius = 0.5 * box.side.norm();
     for (std::size_t i = 0; i < object.size(); ++i) {
       const Eigen::Vector3d centre = object_pose * object[i].pose.translation();
-      order[i] = {(centre - box_pose.translation()).norm() - box_radius -
-                      object[i].bounding_radius_m,
-                  i};
+      order[i] = {
+          (centre - box_pose.translation()).norm() - box_radius - object[i].bounding_radius_m, i};
     }
     std::sort(order.begin(), order.end());
     double best = std::numeric_limits<double>::infinity();

@@ -87,12 +87,12 @@ PlanSetup default_setup(const objects::ObjectSpec& object, const kin::HandGeomet
   Eigen::AlignedBox3d bounds;  // of the object in the palm frame, before translation
   const Eigen::AlignedBox3d local = object_bounds(object);
   for (int corner = 0; corner < 8; ++corner) {
-    bounds.extend(pose.linear() * local.corner(static_cast<Eigen::AlignedBox3d::CornerType>(corner)));
+    bounds.extend(pose.linear() *
+                  local.corner(static_cast<Eigen::AlignedBox3d::CornerType>(corner)));
   }
-  pose.translation() =
-      Eigen::Vector3d(-bounds.center().x(),
-                      finger_planes_centre_y(hand, setup.spread_rad) - bounds.center().y(),
-                      hand.palm_surface_z_m + kPalmClearanceM - bounds.min().z());
+  pose.translation() = Eigen::Vector3d(
+      -bounds.center().x(), finger_planes_centre_y(hand, setup.spread_rad) - bounds.center().y(),
+      hand.palm_surface_z_m + kPalmClearanceM - bounds.min().z());
   // Lift the object out of the open fingers' way if it would touch them (e.g. a wide sphere
   // over F3's base); give up after 10 cm.
   const ContactScene scene(object, hand);

@@ -53,7 +53,7 @@ std::int32_t solve_touch(const ContactScene& scene, int finger, const core::Moto
 
   // Bracket: walk from the start count towards the target in doubling steps.
   const std::int32_t start = std::clamp(counts[k], std::int32_t{0}, max_counts);
-  std::int32_t open_side = start;  // f > 0 here
+  std::int32_t open_side = start;    // f > 0 here
   std::int32_t closed_side = start;  // f <= 0 here
   double f_open = 0.0;
   double f_closed = 0.0;
@@ -84,7 +84,8 @@ std::int32_t solve_touch(const ContactScene& scene, int finger, const core::Moto
                           "open (0 counts) it still penetrates " +
                           mm(-f_at - target_m) + " into the object");
     }
-    at = closing ? std::min(max_counts, at + step_counts) : std::max(std::int32_t{0}, at - step_counts);
+    at = closing ? std::min(max_counts, at + step_counts)
+                 : std::max(std::int32_t{0}, at - step_counts);
     step_counts = std::min(options.bracket_max_step_counts, 2 * step_counts);
     f_at = f(at);
   }

@@ -25,7 +25,8 @@ void check_config(const SensorModelConfig& c) {
     fail("noise_std_kpa", "must be finite and >= 0");
   if (!(c.drift_kpa_per_sqrt_s >= 0.0) || !std::isfinite(c.drift_kpa_per_sqrt_s))
     fail("drift_kpa_per_sqrt_s", "must be finite and >= 0");
-  if (!(c.dead_fraction >= 0.0 && c.dead_fraction <= 1.0)) fail("dead_fraction", "must be in [0, 1]");
+  if (!(c.dead_fraction >= 0.0 && c.dead_fraction <= 1.0))
+    fail("dead_fraction", "must be in [0, 1]");
   if (!(c.range.max_kpa > c.range.min_kpa)) fail("range", "max_kpa must exceed min_kpa");
   if (!(c.range.step_kpa >= 0.0)) fail("range.step_kpa", "must be >= 0");
 }
@@ -39,15 +40,13 @@ std::uint64_t derive_seed(std::uint64_t seed, std::uint64_t stream) {
   return z ^ (z >> 31);
 }
 
-double GaussianSource::uniform() {
-  return static_cast<double>(engine_() >> 11) * 0x1.0p-53;
-}
+double GaussianSource::uniform() { return static_cast<double>(engine_() >> 11) * 0x1.0p-53; }
 
 std::uint64_t GaussianSource::below(std::uint64_t bound) {
   if (bound == 0) throw std::invalid_argument("GaussianSource::below: bound must be > 0");
   // Reject the top partial block so every residue is equally likely.
-  const std::uint64_t limit = std::numeric_limits<std::uint64_t>::max() -
-                              std::numeric_limits<std::uint64_t>::max() % bound;
+  const std::uint64_t limit =
+      std::numeric_limits<std::uint64_t>::max() - std::numeric_limits<std::uint64_t>::max() % bound;
   std::uint64_t x = engine_();
   while (x >= limit) x = engine_();
   return x % bound;

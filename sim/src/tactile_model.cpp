@@ -20,6 +20,30 @@ std::vector<PadGrid> make_grids(const core::TactileLayout& layout,
 
 }  // namespace
 
+void pad_link_forces(const core::TactileLayout& layout, const core::FingerValues& proximal_n,
+                     const core::FingerValues& distal_n, double palm_n, std::span<double> out) {
+  const std::span<const core::PadSpec> pads = layout.pads();
+  if (out.size() != pads.size())
+    throw std::invalid_argument("tactile model: pad force list has " + std::to_string(out.size()) +
+                                " entries, the layout has " + std::to_string(pads.size()) +
+                                " pads");
+  for (std::size_t k = 0; k < pads.size(); ++k) {
+    const auto finger = static_cast<std::size_t>(pads[k].finger - 1);
+    switch (pads[k].site) {
+      case core::PadSite::Inner:
+        out[k] = proximal_n[finger];
+        break;
+      case core::PadSite::Outer:
+      case core::PadSite::Fingertip:
+        out[k] = distal_n[finger];
+        break;
+      case core::PadSite::Palm:
+        out[k] = palm_n;
+        break;
+    }
+  }
+}
+
 TactileModel::TactileModel(const core::TactileLayout& layout,
                            const core::kinematics::HandGeometry& geometry,
                            const objects::ObjectSpec& object, const TactileModelConfig& config)
@@ -35,10 +59,9 @@ void TactileModel::sample(const ContactState& state, double time_s, std::uint64_
                           core::TactileFrame& frame) {
   const std::span<const core::PadSpec> pads = layout_.pads();
   if (state.pad_link_normal_force_n.size() != pads.size())
-    throw std::invalid_argument("tactile model: contact state has " +
-                                std::to_string(state.pad_link_normal_force_n.size()) +
-                                " pad forces, the layout has " + std::to_string(pads.size()) +
-                                " pads");
+    throw std::invalid_argument(
+        "tactile model: contact state has " + std::to_string(state.pad_link_normal_force_n.size()) +
+        " pad forces, the layout has " + std::to_string(pads.size()) + " pads");
   for (std::size_t k = 0; k < pads.size(); ++k) {
     const core::TactelRange range = layout_.pad_range(k);
     const std::span<double> out(ideal_.data() + range.begin, range.end - range.begin);

@@ -6,12 +6,12 @@
 #include <stdexcept>
 #include <string>
 
-#include <fcl/narrowphase/collision.h>
-#include <fcl/narrowphase/distance.h>
 #include <fcl/geometry/shape/box.h>
 #include <fcl/geometry/shape/capsule.h>
 #include <fcl/geometry/shape/cylinder.h>
 #include <fcl/geometry/shape/sphere.h>
+#include <fcl/narrowphase/collision.h>
+#include <fcl/narrowphase/distance.h>
 
 #include "fingerbench/sim/tactile_model.hpp"
 
@@ -170,8 +170,7 @@ PadPressureModel::PadPressureModel(const objects::ObjectSpec& object, const Comp
   if (!(layer_.fallback_sigma_m > 0.0))
     throw std::invalid_argument("tactile model: layer fallback_sigma_m must be > 0");
   if (!(layer_.fallback_max_gap_m >= layer_.thickness_m))
-    throw std::invalid_argument(
-        "tactile model: layer fallback_max_gap_m must be >= thickness_m");
+    throw std::invalid_argument("tactile model: layer fallback_max_gap_m must be >= thickness_m");
   if (object.shapes.empty())
     throw std::invalid_argument("tactile model: object '" + object.name + "' has no shapes");
   for (const objects::Primitive& p : object.shapes)
@@ -212,7 +211,8 @@ PadMapInfo PadPressureModel::compute(const PadGrid& grid, const Eigen::Isometry3
 
   Geometry& g = *geometry_;
   g.place(object_in_world);
-  if (distance_m_.size() < static_cast<std::size_t>(n)) distance_m_.resize(static_cast<std::size_t>(n));
+  if (distance_m_.size() < static_cast<std::size_t>(n))
+    distance_m_.resize(static_cast<std::size_t>(n));
   const std::span<double> distance(distance_m_.data(), static_cast<std::size_t>(n));
   std::fill(distance.begin(), distance.end(), kInfinity);
   const fcl::Sphered sphere(kTactelRadius_m);

@@ -6,6 +6,8 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <limits>
 #include <optional>
 
@@ -115,6 +117,12 @@ TrialResult run_trial(const TrialRequest& request) {
   hand_config.drive.default_torque_limit_nm = s.hand.grasp_torque_nm;
   hand_config.drive.breakaway_torque_nm = s.hand.breakaway_torque_nm;
   hand_config.drive.max_torque_limit_nm = s.hand.max_torque_nm;
+  // The arm presents the hand from the side, as in the paper's set-up: the palm normal horizontal
+  // (world +x) and the palm's x axis up, so a standing object (whose z the planner puts along the
+  // palm's x) stands on the table between the fingers and gravity pulls along the palm's -x.
+  hand_config.mount = Eigen::Isometry3d::Identity();
+  hand_config.mount.linear() << 0, 0, 1, 0, -1, 0, 1, 0, 0;
+  hand_config.mount.translation() = Eigen::Vector3d(0.0, 0.0, 0.25);
   PlanSetup setup = default_setup(s.object, hand_config.geometry);
   if (s.hand.spread_rad) setup.spread_rad = *s.hand.spread_rad;
   if (s.grasp.object_in_palm_m) setup.object_pose.translation() = *s.grasp.object_in_palm_m;
@@ -141,6 +149,14 @@ TrialResult run_trial(const TrialRequest& request) {
   sim_hand_config.tactile_rate_hz = s.task.tactile_rate_hz;
   SimHand hand(scene, sim_hand_config);
   SimClock clock(scene);
+  if (std::getenv("FB_DEBUG")) {
+    const Eigen::Isometry3d op = scene.hand().palm_pose().inverse() * scene.object_pose();
+    std::fprintf(stderr, "palm %g %g %g  obj-in-palm %g %g %g setup %g %g %g table %g touch %d %d %d %d\n",
+                 scene.hand().palm_pose().translation().x(), scene.hand().palm_pose().translation().y(),
+                 scene.hand().palm_pose().translation().z(), op.translation().x(), op.translation().y(),
+                 op.translation().z(), setup.object_pose.translation().x(), setup.object_pose.translation().y(),
+                 setup.object_pose.translation().z(), scene_config.table.top_z_m, touch[0], touch[1], touch[2], touch[3]);
+  }
   TrialRecorder recorder(scene, hand, request.record_series, s.task.tactile_rate_hz);
 
   // 1. Pre-shape the spread with the fingers open, then close past the nominal touch so the

@@ -117,6 +117,14 @@ TEST(Config, FinishReportsEveryUnknownKeyIncludingSubMappings) {
   EXPECT_EQ(msg.find('\n'), std::string::npos);  // one line
 }
 
+TEST(Config, AMappingReadTwiceSharesItsKnownKeys) {
+  const ConfigDocument doc = ConfigDocument::load_string("inner:\n  a: 1\n  b: 2\n", "t.yaml");
+  const ConfigMap root = doc.root();
+  root.mapping("inner").integer("a");
+  root.mapping("inner").integer("b");
+  EXPECT_NO_THROW(root.finish());
+}
+
 TEST(Config, OverridesReplaceAndAddValues) {
   ConfigDocument doc = ConfigDocument::load_string(kObject, "cube.yaml");
   doc.apply_override("mass_kg=0.5");

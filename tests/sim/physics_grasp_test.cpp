@@ -44,22 +44,27 @@ TEST(PhysicsGrasp, BlockedFingerSqueezesWithItsTorqueLimit) {
   }
 }
 
-// Lifts 50 mm after closing; returns how far the object rose (m) and the normal-force sum just
-// before the lift (N).
+// Lifts 50 mm after closing; returns how far the object slipped in the fingers (m) and the hand's
+// normal-force sum (N) of the grasp as formed, just before the lift.
 struct LiftResult {
-  double rise_m;
+  double slip_m;
   double normal_n;
 };
 LiftResult lift(double friction, double torque_nm) {
+  constexpr double kLift = 0.05;
   Scene scene(tin_scene(friction));
   close_hand(scene, torque_nm, 1.2);
   const double z0 = scene.object_pose().translation().z();
   const double normal = scenes::total_hand_normal_force(scene);
-  scene.hand().move_wrist_by(Eigen::Vector3d(0.0, 0.0, 0.05), 0.05);
+  scene.hand().move_wrist_by(Eigen::Vector3d(0.0, 0.0, kLift), 0.05);
   scene.step_until(scene.time_s() + 1.6);
-  return {scene.object_pose().translation().z() - z0, normal};
+  return {kLift - (scene.object_pose().translation().z() - z0), normal};
 }
 
+// Coulomb: the fingers carry the weight when m g <= mu * sum(N). Below the requirement the object
+// slides in the fingers; in Bullet it slides ~10 mm and then sticks again, because the sliding
+// releases the tangential preload that closing left in the friction anchors and the normal forces
+// redistribute (+20 %). So "slips" is judged as > 5 mm of slip, "holds" as < 2 mm.
 TEST(PhysicsGrasp, LiftHoldsAboveAndSlipsBelowTheCoulombRequirement) {
   constexpr double kTorque = 0.15;
   const double weight = kMass * 9.81;
@@ -68,30 +73,40 @@ TEST(PhysicsGrasp, LiftHoldsAboveAndSlipsBelowTheCoulombRequirement) {
   ASSERT_LT(mu_critical, 0.8);
   const LiftResult above = lift(1.15 * mu_critical, kTorque);
   const LiftResult below = lift(0.85 * mu_critical, kTorque);
-  EXPECT_GT(1.15 * mu_critical * above.normal_n, weight);  // still above with its own N
-  EXPECT_LT(0.85 * mu_critical * below.normal_n, weight);
-  EXPECT_GT(above.rise_m, 0.045) << "mu " << 1.15 * mu_critical << " should hold";
-  EXPECT_LT(below.rise_m, 0.025) << "mu " << 0.85 * mu_critical << " should slip";
+  // mu does not change the grasp as formed (same N within 2 %), only what it can carry.
+  EXPECT_NEAR(above.normal_n, n_ref, 0.02 * n_ref);
+  EXPECT_NEAR(below.normal_n, n_ref, 0.02 * n_ref);
+  EXPECT_LT(above.slip_m, 0.002) << "mu " << 1.15 * mu_critical << " should hold";
+  EXPECT_GT(below.slip_m, 0.005) << "mu " << 0.85 * mu_critical << " should slip";
 }
 
 TEST(PhysicsGrasp, TorqueSwitchLetsTheDistalWrapAfterBreakaway) {
+  constexpr double kBreakaway = 0.4;
   for (bool above_breakaway : {false, true}) {
     SceneConfig config = tin_scene(0.5);
-    config.hand.drive.breakaway_torque_nm = 0.4;
+    config.hand.drive.breakaway_torque_nm = kBreakaway;
     Scene scene(config);
-    close_hand(scene, above_breakaway ? 0.8 : 0.3, 0.9);
-    const core::kinematics::JointAngles q0 = scene.hand().joint_angles();
-    scene.step_until(1.8);
-    const core::kinematics::JointAngles q1 = scene.hand().joint_angles();
+    double q2_at_breakaway = -1.0;
+    scene.add_step_listener([&] {
+      if (q2_at_breakaway < 0.0 && scene.hand().broken_away(3)) {
+        q2_at_breakaway = scene.hand().joint_angles().proximal_rad[2];
+      }
+    });
+    close_hand(scene, above_breakaway ? 2 * kBreakaway : 0.75 * kBreakaway, 1.8);
+    const core::kinematics::JointAngles q = scene.hand().joint_angles();
     EXPECT_EQ(scene.hand().broken_away(3), above_breakaway);
-    EXPECT_NEAR(q1.proximal_rad[2], q0.proximal_rad[2], 0.01) << "the blocked proximal stays";
+    EXPECT_GT(scene.contacts().proximal_object_n[2], 0.0) << "the proximal is blocked";
     if (above_breakaway) {
-      EXPECT_GT(q1.distal_rad[2], q1.proximal_rad[2] / 3.0 + 0.1) << "the distal keeps closing";
-      EXPECT_GT(scene.contacts().distal_object_n[2], 0.0) << "and wraps the object";
+      // The proximal stays about where it broke away (its clutch still presses it with the
+      // breakaway torque, so it follows the object by a few centiradians as the distal wraps) ...
+      EXPECT_NEAR(q.proximal_rad[2], q2_at_breakaway, 0.05);
+      // ... while the distal keeps closing past the 1/3 coupling and wraps the object.
+      EXPECT_GT(q.distal_rad[2], q.proximal_rad[2] / 3.0 + 0.1);
+      EXPECT_GT(scene.contacts().distal_object_n[2], 0.0);
       // The slipping clutch presses the proximal with the breakaway torque.
-      EXPECT_NEAR(scene.hand().proximal_drive_torque_nm(3), 0.4, 1e-6);
+      EXPECT_NEAR(scene.hand().proximal_drive_torque_nm(3), kBreakaway, 1e-6);
     } else {
-      EXPECT_NEAR(q1.distal_rad[2], q1.proximal_rad[2] / 3.0, 2e-3) << "coupled at 1/3";
+      EXPECT_NEAR(q.distal_rad[2], q.proximal_rad[2] / 3.0, 2e-3) << "coupled at 1/3";
     }
   }
 }

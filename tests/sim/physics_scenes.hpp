@@ -131,10 +131,14 @@ inline double contact_moment_about_proximal(Scene& scene, int finger) {
     for (int j = 0; j < pm->getNumContacts(); ++j) {
       const btManifoldPoint& pt = pm->getContactPoint(j);
       const btVector3& pw = hand_is_a ? pt.getPositionWorldOnA() : pt.getPositionWorldOnB();
-      // m_normalWorldOnB points from B to A: the force on A is +n * impulse.
-      const btVector3 n = hand_is_a ? pt.m_normalWorldOnB : -pt.m_normalWorldOnB;
-      const Eigen::Vector3d f = Eigen::Vector3d(n.x(), n.y(), n.z()) *
-                                (pt.getAppliedImpulse() / scene.dt_s());
+      // m_normalWorldOnB points from B to A: the force on A is +n * impulse; friction acts on A
+      // along the lateral directions (bullet-fcl-notes.md section 2).
+      const btVector3 on_a = pt.m_normalWorldOnB * pt.getAppliedImpulse() +
+                             pt.m_lateralFrictionDir1 * pt.m_appliedImpulseLateral1 +
+                             pt.m_lateralFrictionDir2 * pt.m_appliedImpulseLateral2;
+      const btVector3 impulse = hand_is_a ? on_a : -on_a;
+      const Eigen::Vector3d f =
+          Eigen::Vector3d(impulse.x(), impulse.y(), impulse.z()) / scene.dt_s();
       const Eigen::Vector3d r = Eigen::Vector3d(pw.x(), pw.y(), pw.z()) - o;
       moment += r.cross(f).dot(axis);
     }

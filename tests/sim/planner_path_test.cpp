@@ -23,9 +23,7 @@ struct Scenario {
 };
 
 // The tin standing in a side grasp: F1/F2 on -y, F3 on +y.
-Scenario tin_scenario() {
-  return {test::tin(), test::lying_along_x({0.0, 0.0, 0.113}), 0.0};
-}
+Scenario tin_scenario() { return {test::tin(), test::lying_along_x({0.0, 0.0, 0.113}), 0.0}; }
 Scenario ball_scenario() {
   Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
   pose.translation() = Eigen::Vector3d(0.0, 0.0144, 0.1175);
@@ -88,8 +86,8 @@ TEST(Planner, SqueezeKeepsTheFingersPressingIn) {
   const Scenario s = tin_scenario();
   PlannerOptions options;
   options.squeeze_m = 0.0005;
-  const Plan plan = plan_path(s.object, nominal(s, options), translation({0.0, -0.01, 0.0}, 5),
-                              options);
+  const Plan plan =
+      plan_path(s.object, nominal(s, options), translation({0.0, -0.01, 0.0}, 5), options);
   expect_on_surface(s, plan, options.squeeze_m);
 }
 

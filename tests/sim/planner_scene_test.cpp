@@ -70,7 +70,8 @@ TEST(PlannerScene, SignedDistanceToEachLinkMatchesAKnownGap) {
 TEST(PlannerScene, FingerContactReportsTheNearestLinkAndWhereAlongIt) {
   const kin::HandGeometry g;
   // A small ball near the distal link's inner face, clear of the proximal link.
-  const auto small_ball = test::single_primitive("small", objects::ShapeKind::Sphere, {0.005, 0, 0});
+  const auto small_ball =
+      test::single_primitive("small", objects::ShapeKind::Sphere, {0.005, 0, 0});
   const ContactScene scene(small_ball, g);
   const Eigen::Isometry3d pose = beyond_inner_face(g, 3, kin::Link::Distal, 0.001, 0.005);
   const FingerContact c = scene.finger_contact(3, some_angles(), pose);

@@ -52,7 +52,8 @@ Eigen::Isometry3d box_on_pad(const fb::core::TactileLayout& layout, std::size_t 
 double pad_force_n(const TactileModel& model, std::size_t pad, std::span<const double> kpa) {
   const fb::core::TactelRange r = model.layout().pad_range(pad);
   double f = 0.0;
-  for (std::size_t i = r.begin; i < r.end; ++i) f += kpa[i] * 1e3 * model.grids()[pad].tactel_area_m2;
+  for (std::size_t i = r.begin; i < r.end; ++i)
+    f += kpa[i] * 1e3 * model.grids()[pad].tactel_area_m2;
   return f;
 }
 
@@ -74,8 +75,9 @@ TEST(TactileModel, PressedPadCarriesItsLinkForceAndTheOthersReadZero) {
     const auto ideal = model.ideal_pressures_kpa();
     EXPECT_NEAR(pad_force_n(model, pad, ideal), 3.5, 1e-9) << name;
     const fb::core::TactelRange r = layout.pad_range(pad);
-    const double uniform_kpa = 3.5 / (layout.pads()[pad].tactel_count() *
-                                      layout.pads()[pad].tactel_area_mm2 * 1e-6) * 1e-3;
+    const double uniform_kpa =
+        3.5 / (layout.pads()[pad].tactel_count() * layout.pads()[pad].tactel_area_mm2 * 1e-6) *
+        1e-3;
     for (std::size_t i = 0; i < ideal.size(); ++i) {
       if (i >= r.begin && i < r.end) {
         EXPECT_NEAR(ideal[i], uniform_kpa, 1e-6 * uniform_kpa) << name << " tactel " << i;
@@ -170,4 +172,21 @@ TEST(TactileModel, RejectsAForceListOfTheWrongSize) {
   const std::vector<double> forces(3, 1.0);
   fb::core::TactileFrame frame(layout.tactel_count());
   EXPECT_THROW(model.sample({some_joints(), {}, {}, forces}, 0.0, 0, frame), std::invalid_argument);
+}
+
+TEST(TactileModel, LinkForcesMapToTheirPads) {
+  const auto layout = fb::core::TactileLayout::pps_robotouch();
+  std::vector<double> out(layout.pads().size(), -1.0);
+  fb::sim::pad_link_forces(layout, {1.0, 2.0, 3.0}, {10.0, 20.0, 30.0}, 99.0, out);
+  EXPECT_EQ(out[layout.find_pad("F1-inner")], 1.0);
+  EXPECT_EQ(out[layout.find_pad("F2-outer")], 20.0);
+  EXPECT_EQ(out[layout.find_pad("F3-inner")], 3.0);
+  EXPECT_EQ(out[layout.find_pad("F3-outer")], 30.0);
+  EXPECT_EQ(out[layout.find_pad("palm")], 99.0);
+  const auto bh8 = fb::core::TactileLayout::bh8_280();
+  std::vector<double> tips(bh8.pads().size());
+  fb::sim::pad_link_forces(bh8, {1.0, 2.0, 3.0}, {10.0, 20.0, 30.0}, 99.0, tips);
+  EXPECT_EQ(tips[bh8.find_pad("F2-tip")], 20.0);
+  std::vector<double> wrong(3);
+  EXPECT_THROW(fb::sim::pad_link_forces(layout, {}, {}, 0.0, wrong), std::invalid_argument);
 }

@@ -165,8 +165,8 @@ TEST(TactilePad, ForceJustOutsideTheLayerIsSpreadByTheKernel) {
   const Eigen::Vector3d above = grid.tactel_centre(9);
   std::vector<double> kpa(24);
   // 2 mm gap: beyond the 1 mm layer, within the 4 mm fallback gap.
-  auto info = model.compute(grid, pad, pad * translation(above.x(), above.y(), radius + 0.002),
-                            1.5, kpa);
+  auto info =
+      model.compute(grid, pad, pad * translation(above.x(), above.y(), radius + 0.002), 1.5, kpa);
   EXPECT_EQ(info.kind, PadMapKind::Kernel);
   EXPECT_NEAR(total_force_n(grid, kpa), 1.5, 1e-9);
   EXPECT_EQ(argmax(kpa), 9u);
@@ -226,4 +226,40 @@ TEST(TactilePad, CompoundObjectsUseTheNearestPrimitive) {
   model.compute(grid, pad, pad * translation(0.0011, 0.0, 0.01 - kPenetration_m), 2.0, kpa);
   for (double p : kpa) EXPECT_NEAR(p, kpa[0], 1e-3 * kpa[0]);
   EXPECT_NEAR(total_force_n(grid, kpa), 2.0, 1e-9);
+}
+
+TEST(TactilePad, SignedDistanceMatchesTheAnalyticPrimitives) {
+  // Sizes follow ObjectSpec: radius in x, length (cylinder; capsule: straight part) in z.
+  const double r = 0.02;
+  const double len = 0.06;
+  const fb::core::PadSpec one{"probe", 1, fb::core::PadSite::Inner, 1, 1, 25.0};
+  const PadGrid probe = fb::sim::pad_grid({}, one);  // one tactel at the pad origin
+  const auto cylinder = [&](const Eigen::Vector3d& p) {
+    const double radial = std::hypot(p.x(), p.y()) - r;
+    const double axial = std::abs(p.z()) - 0.5 * len;
+    if (radial <= 0.0 && axial <= 0.0) return std::max(radial, axial);
+    return std::hypot(std::max(radial, 0.0), std::max(axial, 0.0));
+  };
+  const auto capsule = [&](const Eigen::Vector3d& p) {
+    const double z = std::clamp(p.z(), -0.5 * len, 0.5 * len);
+    return (p - Eigen::Vector3d(0.0, 0.0, z)).norm() - r;
+  };
+  const auto sphere = [&](const Eigen::Vector3d& p) { return p.norm() - r; };
+  const PadPressureModel cyl(one_shape(fb::objects::ShapeKind::Cylinder, {r, 0.0, len}), {});
+  const PadPressureModel cap(one_shape(fb::objects::ShapeKind::Capsule, {r, 0.0, len}), {});
+  const PadPressureModel sph(one_shape(fb::objects::ShapeKind::Sphere, {r, 0.0, 0.0}), {});
+  Eigen::Isometry3d object = translation(0.01, 0.02, -0.03);
+  object.rotate(Eigen::AngleAxisd(0.4, Eigen::Vector3d(1.0, 1.0, 0.0).normalized()));
+  std::uint64_t state = 12345;  // a small LCG: points in a box around the object
+  const auto next = [&] {
+    state = state * 6364136223846793005ULL + 1442695040888963407ULL;
+    return static_cast<double>(state >> 11) * 0x1.0p-53 * 2.0 - 1.0;
+  };
+  for (int n = 0; n < 200; ++n) {
+    const Eigen::Vector3d local(0.026 * next(), 0.026 * next(), 0.04 * next());
+    const Eigen::Isometry3d pad = object * translation(local.x(), local.y(), local.z());
+    EXPECT_NEAR(cyl.tactel_signed_distance(probe, 0, pad, object), cylinder(local), 1e-7);
+    EXPECT_NEAR(cap.tactel_signed_distance(probe, 0, pad, object), capsule(local), 1e-7);
+    EXPECT_NEAR(sph.tactel_signed_distance(probe, 0, pad, object), sphere(local), 1e-7);
+  }
 }

@@ -3,8 +3,8 @@
 
 #include <algorithm>
 #include <cmath>
-#include <stdexcept>
 #include <numeric>
+#include <stdexcept>
 #include <vector>
 
 #include "fingerbench/sim/sensor_model.hpp"
@@ -77,8 +77,8 @@ TEST(TactileSensor, NoiseHasTheConfiguredStd) {
   EXPECT_NEAR(m.std, 2.0, 0.04);
   EXPECT_NEAR(m.mean, 0.0, 0.05);
   // Gaussian tails: about 4.55 % beyond 2 sigma.
-  const auto beyond = std::count_if(errors.begin(), errors.end(),
-                                    [](double e) { return std::abs(e) > 4.0; });
+  const auto beyond =
+      std::count_if(errors.begin(), errors.end(), [](double e) { return std::abs(e) > 4.0; });
   EXPECT_NEAR(static_cast<double>(beyond) / static_cast<double>(errors.size()), 0.0455, 0.005);
 }
 

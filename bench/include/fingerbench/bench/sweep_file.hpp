@@ -37,9 +37,9 @@ namespace fingerbench::bench {
 // Checks a trial request without running it; throws (any std::exception) saying what is wrong.
 using RequestValidator = std::function<void(const sim::TrialRequest&)>;
 
-// Axis points validated one by one before a sweep starts; points beyond this (huge grids) are
-// checked when their trial runs.
-inline constexpr std::size_t kMaxValidatedPointsPerAxis = 2000;
+// Combinations of axis points validated before a sweep starts; beyond this (huge sweeps) the
+// remaining ones are checked when their trials run.
+inline constexpr std::size_t kMaxValidatedCombinations = 20000;
 
 struct LoadedSweep {
   std::string source_name;  // the file path as given, or the name of a string
@@ -53,8 +53,9 @@ struct LoadedSweep {
 SweepSpec parse_sweep(std::string_view text, const std::string& source_name,
                       std::span<const std::string> extra_sets = {});
 
-// Runs `validate` on the base request and on every axis point (first each assignment alone, for
-// a precise location, then the point as a whole). Rethrows as io::ConfigError with the location.
+// Runs `validate` on the scenario, each base assignment, the base, then every combination of axis
+// points (seeds aside). A failure is located at the first assignment of the combination that
+// fails on its own, else at the combination. Rethrows as io::ConfigError "WHERE: key 'K': ...".
 void validate_sweep(const SweepSpec& spec, const RequestValidator& validate);
 
 // parse_sweep + expand + validate_sweep. A missing file throws io::ConfigError "FILE: cannot read".

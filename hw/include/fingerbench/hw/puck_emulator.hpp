@@ -31,6 +31,25 @@ class EmulatedHandModel {
   virtual void home(int motor) = 0;
 };
 
+// The simplest hand: every motor is at its last target at once, pads show fixed pressures. For
+// smoke runs and bus timing without a simulator (`fingerbench hw ... --emulate`).
+class StaticHandModel final : public EmulatedHandModel {
+ public:
+  std::array<std::int32_t, 4> counts{};
+  std::array<std::array<double, kCellsPerPad>, 4> kpa{};
+  std::int32_t position_counts(int motor) override { return counts[static_cast<std::size_t>(motor)]; }
+  void pad_pressures_kpa(int motor, std::span<double, kCellsPerPad> out) override {
+    const auto& pad = kpa[static_cast<std::size_t>(motor)];
+    for (std::size_t k = 0; k < out.size(); ++k) out[k] = pad[k];
+  }
+  void command_position(int motor, std::int32_t c) override {
+    counts[static_cast<std::size_t>(motor)] = c;
+  }
+  void set_torque_limit_mt(int, std::int32_t) override {}
+  void set_mode(int, int) override {}
+  void home(int motor) override { counts[static_cast<std::size_t>(motor)] = 0; }
+};
+
 // Per puck, Motor order.
 struct PuckFaults {
   std::array<bool, 4> silent{};                 // answers nothing at all

@@ -176,6 +176,8 @@ E ConfigMap::enumeration(std::string_view key,
     if (fallback && e == *fallback) fallback_index = i;
     ++i;
   }
+  if (fallback && !fallback_index)
+    throw std::logic_error("ConfigMap::enumeration: the fallback is not one of the options");
   const std::size_t chosen = choice(key, names, fallback_index);
   return std::data(options)[chosen].second;
 }

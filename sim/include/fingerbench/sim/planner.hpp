@@ -92,9 +92,9 @@ struct FingerContact {
 };
 
 struct PlanWaypoint {
-  core::MotorCounts counts{};                                  // what the hand is commanded
+  core::MotorCounts counts{};                                     // what the hand is commanded
   Eigen::Isometry3d object_pose = Eigen::Isometry3d::Identity();  // planned object pose, palm
-  std::array<std::int32_t, core::kFingerCount> touch_counts{};  // nominal touch (believed object)
+  std::array<std::int32_t, core::kFingerCount> touch_counts{};    // nominal touch (believed object)
   std::array<FingerContact, core::kFingerCount> contacts{};
 };
 
@@ -102,13 +102,15 @@ struct Plan {
   std::vector<PlanWaypoint> waypoints;  // [0] = the grasp, [i] = after step i of the path
   int planned_steps = 0;                // steps of the path (waypoints.size() - 1 unless truncated)
   bool truncated = false;
-  std::string truncation;               // the PlanError message that truncated the plan
-  std::uint64_t fcl_queries = 0;        // signed-distance queries over the whole plan
-  double fcl_wall_s = 0.0;              // wall time inside fcl::distance
+  std::string truncation;         // the PlanError message that truncated the plan
+  std::uint64_t fcl_queries = 0;  // distance queries (link box x primitive) over the plan
+  double fcl_wall_s = 0.0;        // wall time spent in them
   std::vector<core::MotorCounts> trajectory() const;  // the counts of every waypoint
 };
 
-// A finger cannot touch the nominal surface within its joint range. step = 0 for the grasp.
+// A finger cannot touch the nominal surface within its joint range (finger 1..3), or the spread
+// leaves its range (finger 0). step = 0 for the grasp. The message names both, e.g. "planner: at
+// step 14, finger F1 cannot clear the object's surface within its joint range: ...".
 class PlanError : public std::runtime_error {
  public:
   PlanError(int step, int finger, const std::string& what);
@@ -121,10 +123,13 @@ class PlanError : public std::runtime_error {
 };
 
 // The finger links and the nominal object as FCL primitives: signed distances between them.
-// Object primitives map to fcl::Boxd (full sides), Sphered, Cylinderd and Capsuled (z-aligned,
-// placed with the primitive's pose); each finger link is a box of the link's length, thickness
-// and width, centred half-way along the link's x on its axis (the frame kinematics.cpp puts the
-// pads on: the +y face is the inner face).
+// Object primitives map to fcl::Boxd (full sides), Cylinderd and Capsuled (z-aligned, placed
+// with the primitive's pose); each finger link is a box of the link's length, thickness and
+// width, centred half-way along the link's x on its axis (the frame kinematics.cpp puts the pads
+// on: the +y face is the inner face). Separated pairs use libccd GJK at a 1e-9 tolerance,
+// penetrating pairs FCL's signed distance (GST_LIBCCD, EPA); spheres against the link boxes are
+// measured in closed form, because EPA over-estimated small sphere penetrations at box edges by
+// up to 0.07 mm. Not thread-safe (query counters and scratch): one scene per thread.
 class ContactScene {
  public:
   // scale: the size the planner believes, about the object's origin (1 = nominal).

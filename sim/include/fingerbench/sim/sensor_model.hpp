@@ -15,10 +15,10 @@
 namespace fingerbench::sim {
 
 struct SensorModelConfig {
-  core::SensorRange range{};            // clamp and quantisation
-  double noise_std_kpa = 0.0;           // white Gaussian noise per tactel per frame
-  double drift_kpa_per_sqrt_s = 0.0;    // random-walk offset: std grows as this * sqrt(t)
-  double dead_fraction = 0.0;           // fraction of tactels that always read 0 (fixed per seed)
+  core::SensorRange range{};          // clamp and quantisation
+  double noise_std_kpa = 0.0;         // white Gaussian noise per tactel per frame
+  double drift_kpa_per_sqrt_s = 0.0;  // random-walk offset: std grows as this * sqrt(t)
+  double dead_fraction = 0.0;         // fraction of tactels that always read 0 (fixed per seed)
   std::uint64_t seed = 0;
 };
 

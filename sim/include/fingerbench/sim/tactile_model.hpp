@@ -67,7 +67,7 @@ struct CompliantLayer {
 enum class PadMapKind : std::uint8_t { NoForce, Geometric, Kernel, OffPad };
 struct PadMapInfo {
   PadMapKind kind = PadMapKind::NoForce;
-  int distance_queries = 0;    // FCL signed-distance calls made
+  int distance_queries = 0;     // FCL signed-distance calls made
   double min_distance_m = 0.0;  // smallest tactel signed distance found (+inf if none queried)
 };
 
@@ -108,14 +108,22 @@ struct TactileModelConfig {
 
 // The normal force on each pad's link and the poses needed to place the pads, for one frame.
 struct ContactState {
-  core::kinematics::JointAngles joints;                            // hand configuration
-  Eigen::Isometry3d palm_pose = Eigen::Isometry3d::Identity();     // palm frame in world
-  Eigen::Isometry3d object_pose = Eigen::Isometry3d::Identity();   // object frame in world
+  core::kinematics::JointAngles joints;  // hand configuration (the joints Bullet is at)
+  // The kinematics' palm frame (origin at the palm base, core/kinematics.hpp) in world; if the
+  // Bullet palm body's frame is its centre of mass, compose the offset first.
+  Eigen::Isometry3d palm_pose = Eigen::Isometry3d::Identity();
+  Eigen::Isometry3d object_pose = Eigen::Isometry3d::Identity();  // ObjectSpec frame in world
   // Total normal force (N) Bullet applied between the object and the link carrying pad i, in
   // layout pad order (the same link may appear for several pads, e.g. a fingertip pad and the
   // outer pad both sit on the distal link). Size = layout pad count (checked).
   std::span<const double> pad_link_normal_force_n;
 };
+
+// Bullet's per-link normal forces (vs the object) to the per-pad list ContactState wants: Inner
+// pads take their finger's proximal link force, Outer and Fingertip pads the distal link's, the
+// palm pad the palm's. out has one entry per layout pad (checked).
+void pad_link_forces(const core::TactileLayout& layout, const core::FingerValues& proximal_n,
+                     const core::FingerValues& distal_n, double palm_n, std::span<double> out);
 
 class TactileModel {
  public:

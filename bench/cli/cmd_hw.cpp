@@ -1,0 +1,257 @@
+// fingerbench hw: the real BH8-280 over SocketCAN (or the in-process puck emulator with
+// --emulate): `hw run` runs a task through a policy on the hand, `hw replay` decodes a candump
+// log and replays its tactile frames through a policy offline, `hw loop-timing` measures the
+// 30 Hz loop and the bus load.
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <memory>
+#include <string>
+#include <string_view>
+
+#include "args.hpp"
+#include "commands.hpp"
+#include "fingerbench/core/policy_registry.hpp"
+#include "fingerbench/hw/barrett_hand.hpp"
+#include "fingerbench/hw/can_log_replay.hpp"
+#include "fingerbench/hw/candump.hpp"
+#include "fingerbench/hw/hw_task.hpp"
+#include "fingerbench/hw/loopback_bus.hpp"
+#include "fingerbench/hw/puck_emulator.hpp"
+#include "fingerbench/hw/socketcan_bus.hpp"
+#include "fingerbench/io/files.hpp"
+#include "fingerbench/io/replay.hpp"
+#include "fingerbench/io/thresholds_file.hpp"
+#include "fingerbench/io/trajectory.hpp"
+
+namespace fingerbench::cli {
+namespace {
+
+// The bus a command talks to: a SocketCAN interface, or an in-memory bus with the emulated pucks
+// of a static hand (fixed pressures of `emulate_kpa` on every cell).
+class BusSetup {
+ public:
+  BusSetup(const Args& args, double emulate_kpa) {
+    if (args.flag("--emulate")) {
+      if (args.find("--can")) throw UsageError("give --can IFACE or --emulate, not both");
+      for (auto& pad : model_.kpa) pad.fill(emulate_kpa);
+      emulator_ = std::make_unique<hw::PuckEmulator>(model_);
+      loop_ = std::make_unique<hw::LoopbackBus>();
+      loop_->attach(*emulator_);
+      port_ = loop_->open_port("emu0");
+    } else if (const auto iface = args.find("--can")) {
+      port_ = std::make_unique<hw::SocketCanBus>(*iface);
+    } else {
+      throw UsageError("give --can IFACE (e.g. can0, vcan0) or --emulate");
+    }
+    bus_ = port_.get();
+    if (const auto log = args.find("--log")) {
+      log_path_ = *log;
+      log_tmp_ = log_path_ + ".tmp";
+      log_file_.open(log_tmp_, std::ios::trunc);
+      if (!log_file_) throw io::FileError(log_tmp_ + ": cannot open for writing");
+      logging_ = std::make_unique<hw::LoggingBus>(*port_, log_file_);
+      bus_ = logging_.get();
+    }
+  }
+  ~BusSetup() {
+    if (emulator_) loop_->detach(*emulator_);
+    if (!log_path_.empty() && log_file_.is_open()) {
+      // A run that ended by exception leaves its partial log as .tmp for inspection.
+      log_file_.close();
+    }
+  }
+  BusSetup(const BusSetup&) = delete;
+  BusSetup& operator=(const BusSetup&) = delete;
+
+  hw::CanBus& bus() { return *bus_; }
+  // Renames the finished candump log into place (no half-written logs under the final name).
+  void commit_log() {
+    if (log_path_.empty()) return;
+    log_file_.close();
+    if (!log_file_) throw io::FileError(log_tmp_ + ": write failed");
+    if (std::rename(log_tmp_.c_str(), log_path_.c_str()) != 0)
+      throw io::FileError(log_path_ + ": cannot rename the log into place");
+    std::printf("candump log: %s\n", log_path_.c_str());
+  }
+
+ private:
+  hw::StaticHandModel model_;
+  std::unique_ptr<hw::PuckEmulator> emulator_;
+  std::unique_ptr<hw::LoopbackBus> loop_;
+  std::unique_ptr<hw::CanBus> port_;
+  std::unique_ptr<hw::LoggingBus> logging_;
+  hw::CanBus* bus_ = nullptr;
+  std::string log_path_, log_tmp_;
+  std::ofstream log_file_;
+};
+
+void add_bus_options(ArgParser& p) {
+  p.option("--can", "IFACE", "SocketCAN interface of the hand (can0, vcan0)");
+  p.flag("--emulate", "use the in-process puck emulator (static hand) instead of --can");
+  p.option("--log", "FILE", "write every frame sent and received as a candump log");
+  p.flag("--no-home", "skip HI (the hand is already initialised)");
+  p.flag("--no-rt", "do not ask for SCHED_FIFO and locked memory");
+}
+
+hw::BarrettHandConfig hand_config(const Args& args) {
+  hw::BarrettHandConfig c;
+  c.initialise = !args.flag("--no-home");
+  if (args.flag("--emulate")) c.wake_settle = std::chrono::milliseconds(0);
+  if (const auto safe = args.find("--safe")) {
+    if (*safe == "idle")
+      c.safe_action = hw::SafeAction::Idle;
+    else if (*safe != "hold")
+      throw UsageError("--safe must be hold or idle, not '" + *safe + "'");
+  }
+  return c;
+}
+
+void print_realtime(const hw::RtSetup& rt) {
+  std::printf("realtime: %s; %s\n", rt.fifo_note.c_str(), rt.lock_note.c_str());
+}
+
+void print_outcome(const core::TaskOutcome& o, bool interrupted) {
+  std::printf("outcome: %s", interrupted ? "interrupted (Ctrl-C)" : core::to_string(o.end));
+  if (o.end == core::TaskEnd::Fault)
+    std::printf(" (%s, motor %d)", core::to_string(o.fault.fault), o.fault.motor);
+  if (o.finger != 0) std::printf(" (finger F%d)", o.finger);
+  std::printf(" at %.3f s; ticks %llu, waypoints %zu, readjustments %u/%u/%u\n", o.time_s,
+              static_cast<unsigned long long>(o.ticks), o.waypoints_done, o.readjustments[0],
+              o.readjustments[1], o.readjustments[2]);
+}
+
+int hw_run(int argc, char** argv) {
+  ArgParser p("fingerbench hw run",
+              "Run a finger trajectory through a policy on the BH8-280 over SocketCAN, at the\n"
+              "tactile rate on absolute deadlines. Faults and Ctrl-C leave the hand safe.");
+  add_bus_options(p);
+  p.option("--trajectory", "FILE", "trajectory CSV (F1,F2,F3,SPREAD counts)", Required::Yes);
+  p.option("--thresholds", "FILE", "thresholds file (YAML)", Required::Yes);
+  p.option("--policy", "NAME", "policy to run", std::string("paper"));
+  p.option("--safe", "ACTION", "at the end: hold (position, safe torque) or idle",
+           std::string("hold"));
+  p.option("--timeout", "S", "task timeout in seconds", std::string("600"));
+  const Args args = p.parse(argc, argv);
+  const core::Thresholds thresholds = io::read_thresholds_file(args.get("--thresholds"));
+  const auto policy = core::make_policy(args.get("--policy"), thresholds);
+  const io::Trajectory trajectory = io::read_trajectory(args.get("--trajectory"));
+
+  BusSetup setup(args, 0.0);
+  hw::BarrettHand hand(setup.bus(), hand_config(args));
+  hand.start();
+  core::TaskConfig task;
+  task.timeout_s = args.number("--timeout");
+  hw::RtConfig rt;
+  rt.realtime = !args.flag("--no-rt");
+  core::NullEventSink events;
+  hw::StopSignalGuard guard;
+  const hw::HwRunResult r =
+      hw::run_hw_task(hand, *policy, trajectory, events, task, rt, &guard.flag());
+  print_realtime(r.realtime);
+  print_outcome(r.outcome, r.interrupted);
+  std::fputs(hw::format_timing_table(r.timing).c_str(), stdout);
+  setup.commit_log();
+  return r.outcome.end == core::TaskEnd::Fault ? 1 : 0;
+}
+
+// Reads, then holds the present positions: the loop's full bus traffic without a policy.
+class HoldTask final : public hw::PhasedTask {
+ public:
+  explicit HoldTask(hw::BarrettHand& hand) : hand_(hand) {}
+  void read(double now_s) override { hand_.read_cycle(now_s); }
+  bool decide(double) override {
+    max_kpa_ = core::finger_max_pressure(hand_.tactile_layout(), hand_.tactile().pressures_kpa);
+    return !hand_.fault();
+  }
+  void command() override {
+    hand_.command_positions(hand_.positions());
+    hand_.command_cycle();
+  }
+  const hw::CycleTraffic* traffic() const override { return &hand_.last_cycle_traffic(); }
+
+ private:
+  hw::BarrettHand& hand_;
+  core::FingerValues max_kpa_{};
+};
+
+int hw_loop_timing(int argc, char** argv) {
+  ArgParser p("fingerbench hw loop-timing",
+              "Time the hardware loop (read all positions and pads, hold position) and report\n"
+              "the percentile table and the bus load per cycle.");
+  add_bus_options(p);
+  p.option("--rate", "HZ", "loop rate", std::string("30"));
+  p.option("--cycles", "N", "cycles to run", std::string("300"));
+  const Args args = p.parse(argc, argv);
+  BusSetup setup(args, 20.0);
+  hw::BarrettHand hand(setup.bus(), hand_config(args));
+  hand.start();
+  hw::RtConfig rt;
+  rt.realtime = !args.flag("--no-rt");
+  rt.rate_hz = args.number("--rate");
+  rt.max_cycles = static_cast<std::uint64_t>(args.integer("--cycles"));
+  rt.reserve_cycles = static_cast<std::size_t>(rt.max_cycles);
+  print_realtime(hw::apply_realtime(rt));
+  HoldTask task(hand);
+  hw::RealClock clock;
+  hw::StopSignalGuard guard;
+  const hw::LoopStats stats = hw::run_periodic(task, clock, rt, &guard.flag());
+  hand.make_safe();
+  std::fputs(hw::format_timing_table(stats).c_str(), stdout);
+  const hw::CycleTraffic plan = hw::planned_cycle_traffic(4, true, 0);
+  std::printf("planned cycle (4 pads, 6-byte positions, 4 SET P): %u frames, %llu bits = %.0f us;"
+              " bus-limited rate %.0f Hz\n",
+              plan.frames(), static_cast<unsigned long long>(plan.bits), plan.bus_time_s() * 1e6,
+              plan.max_rate_hz());
+  if (hand.fault())
+    std::printf("ended by fault: %s (motor %d)\n", core::to_string(hand.fault().fault),
+                hand.fault().motor);
+  setup.commit_log();
+  return hand.fault() ? 1 : 0;
+}
+
+int hw_replay(int argc, char** argv) {
+  ArgParser p("fingerbench hw replay",
+              "Decode a candump log of a hardware run into tactile frames and the commanded\n"
+              "trajectory and feed them through a policy offline.");
+  p.positional("LOG", "candump log ((SEC.USEC) IFACE ID#DATA)");
+  p.option("--thresholds", "FILE", "thresholds file (YAML)", Required::Yes);
+  p.option("--policy", "NAME", "policy to run", std::string("paper"));
+  p.option("--trajectory", "FILE", "trajectory CSV instead of the targets found in the log");
+  const Args args = p.parse(argc, argv);
+  const std::string path = args.get("LOG");
+  const auto records = hw::parse_candump(io::read_text_file(path), path);
+  const hw::DecodedCanLog log = hw::decode_can_log(records, path);
+  if (log.tactile.frames.empty()) throw io::FileError(path + ": no complete tactile frame in the log");
+  const io::Trajectory trajectory =
+      args.find("--trajectory") ? io::read_trajectory(args.get("--trajectory")) : log.commanded;
+  const core::Thresholds thresholds = io::read_thresholds_file(args.get("--thresholds"));
+  const auto policy = core::make_policy(args.get("--policy"), thresholds);
+  std::printf("hw replay %s: %zu frames, %zu tactile frames, %zu waypoints, policy %s\n",
+              path.c_str(), log.frames, log.tactile.frames.size(), trajectory.size(),
+              std::string(policy->name()).c_str());
+  core::NullEventSink events;
+  const io::ReplayResult r = io::replay_log(log.tactile, *policy, trajectory, events);
+  if (r.log_ended())
+    std::printf("outcome: log ended while the task was running (%zu frames used)\n",
+                r.frames_used);
+  else
+    print_outcome(r.outcome, false);
+  return 0;
+}
+
+}  // namespace
+
+int run_hw(int argc, char** argv) {
+  const std::string usage =
+      "usage: fingerbench hw <run|replay|loop-timing> [arguments]   (--help on each)\n";
+  if (argc < 2) throw UsageError(usage);
+  const std::string_view sub(argv[1]);
+  if (sub == "--help" || sub == "-h") throw HelpRequested{usage};
+  if (sub == "run") return hw_run(argc - 1, argv + 1);
+  if (sub == "replay") return hw_replay(argc - 1, argv + 1);
+  if (sub == "loop-timing") return hw_loop_timing(argc - 1, argv + 1);
+  throw UsageError("fingerbench hw: unknown subcommand '" + std::string(sub) + "'\n" + usage);
+}
+
+}  // namespace fingerbench::cli

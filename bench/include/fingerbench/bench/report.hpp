@@ -1,0 +1,73 @@
+#pragma once
+// `fingerbench report DB --out DIR`: report.md and report.html from a results database — success,
+// stop and drop rates with 95 % Wilson intervals per policy and per policy x object x friction,
+// median slip, goal error and peak pressure, mean readjustments, provenance — and the PNG plots
+// of results/report/plots.py (run with /usr/bin/python3 + matplotlib; it reads only the database).
+#include <cstddef>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "fingerbench/bench/results_store.hpp"
+#include "fingerbench/bench/stats.hpp"
+
+namespace fingerbench::bench {
+
+struct GroupSummary {
+  std::string policy;
+  std::string object;    // "" in the per-policy table
+  std::string friction;  // the object's friction coefficient as swept or in force; "" per policy
+  int trials = 0;
+  Proportion success;   // outcome "completed"
+  Proportion stop;      // "weak_contact_stop" or "pressure_change_stop"
+  Proportion drop;      // "dropped"
+  int timeouts = 0;
+  double median_slip_mm = 0.0;
+  double median_goal_error_mm = 0.0;
+  double median_peak_pressure_kpa = 0.0;  // max over fingers of each trial's max pressure
+  double mean_readjustments = 0.0;        // per trial, all fingers
+};
+
+struct ExperimentSummary {
+  std::int64_t id = 0;
+  std::string shard;  // "K/N"
+  int jobs = 1;
+  std::string git_revision, host, cpu_model, compiler, bullet_version, fingerbench_version;
+  std::string started_at, finished_at, status;
+};
+
+struct ReportData {
+  std::string database;
+  PlanIdentity identity;
+  std::int64_t stored_trials = 0;
+  std::vector<ExperimentSummary> experiments;
+  std::vector<GroupSummary> by_policy;
+  std::vector<GroupSummary> by_policy_object_friction;
+};
+
+struct Plot {
+  std::string file;  // relative to the report directory
+  std::string title;
+  std::string caption;
+};
+
+ReportData compute_report(const std::filesystem::path& db);
+std::string report_markdown(const ReportData& data, const std::vector<Plot>& plots);
+std::string report_html(const ReportData& data, const std::vector<Plot>& plots);
+
+struct ReportOptions {
+  bool plots = true;
+  std::filesystem::path python = "/usr/bin/python3";
+  std::filesystem::path script;  // default: results/report/plots.py of the source (or data) tree
+  std::string plot_warning;      // out: why plots are missing, if they are
+};
+
+// Writes DIR/report.md, DIR/report.html and DIR/plots/*.png (each file atomically). A failing
+// plot script is not fatal: the report says so and `options.plot_warning` holds the reason.
+ReportData write_report(const std::filesystem::path& db, const std::filesystem::path& out_dir,
+                        ReportOptions& options);
+
+// results/report/plots.py under $FINGERBENCH_DATA_DIR if set, else under the source tree.
+std::filesystem::path default_plot_script();
+
+}  // namespace fingerbench::bench
