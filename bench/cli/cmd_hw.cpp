@@ -116,7 +116,8 @@ void print_outcome(const core::TaskOutcome& o, bool interrupted) {
   if (o.end == core::TaskEnd::Fault)
     std::printf(" (%s, motor %d)", core::to_string(o.fault.fault), o.fault.motor);
   if (o.finger != 0) std::printf(" (finger F%d)", o.finger);
-  std::printf(" at %.3f s; ticks %llu, waypoints %zu, readjustments %u/%u/%u\n", o.time_s,
+  if (!interrupted) std::printf(" at %.3f s", o.time_s);
+  std::printf("; ticks %llu, waypoints %zu, readjustments %u/%u/%u\n",
               static_cast<unsigned long long>(o.ticks), o.waypoints_done, o.readjustments[0],
               o.readjustments[1], o.readjustments[2]);
 }
@@ -199,10 +200,11 @@ int hw_loop_timing(int argc, char** argv) {
   hand.make_safe();
   std::fputs(hw::format_timing_table(stats).c_str(), stdout);
   const hw::CycleTraffic plan = hw::planned_cycle_traffic(4, true, 0);
-  std::printf("planned cycle (4 pads, 6-byte positions, 4 SET P): %u frames, %llu bits = %.0f us;"
-              " bus-limited rate %.0f Hz\n",
-              plan.frames(), static_cast<unsigned long long>(plan.bits), plan.bus_time_s() * 1e6,
-              plan.max_rate_hz());
+  std::printf(
+      "planned cycle (4 pads, 6-byte positions, 4 SET P): %u frames, %llu bits = %.0f us;"
+      " bus-limited rate %.0f Hz\n",
+      plan.frames(), static_cast<unsigned long long>(plan.bits), plan.bus_time_s() * 1e6,
+      plan.max_rate_hz());
   if (hand.fault())
     std::printf("ended by fault: %s (motor %d)\n", core::to_string(hand.fault().fault),
                 hand.fault().motor);
@@ -222,7 +224,8 @@ int hw_replay(int argc, char** argv) {
   const std::string path = args.get("LOG");
   const auto records = hw::parse_candump(io::read_text_file(path), path);
   const hw::DecodedCanLog log = hw::decode_can_log(records, path);
-  if (log.tactile.frames.empty()) throw io::FileError(path + ": no complete tactile frame in the log");
+  if (log.tactile.frames.empty())
+    throw io::FileError(path + ": no complete tactile frame in the log");
   const io::Trajectory trajectory =
       args.find("--trajectory") ? io::read_trajectory(args.get("--trajectory")) : log.commanded;
   const core::Thresholds thresholds = io::read_thresholds_file(args.get("--thresholds"));
@@ -233,8 +236,7 @@ int hw_replay(int argc, char** argv) {
   core::NullEventSink events;
   const io::ReplayResult r = io::replay_log(log.tactile, *policy, trajectory, events);
   if (r.log_ended())
-    std::printf("outcome: log ended while the task was running (%zu frames used)\n",
-                r.frames_used);
+    std::printf("outcome: log ended while the task was running (%zu frames used)\n", r.frames_used);
   else
     print_outcome(r.outcome, false);
   return 0;

@@ -27,7 +27,8 @@ std::pair<std::string, std::string> split_override(const std::string& text) {
 std::string series_csv(const sim::TrialResult& r) {
   std::ostringstream out;
   out << std::setprecision(10);
-  out << "time_s,phase,F1,F2,F3,SPREAD,p1_kpa,p2_kpa,p3_kpa,x_m,y_m,z_m,qw,qx,qy,qz,events\n";
+  out << "time_s,phase,F1,F2,F3,SPREAD,p1_kpa,p2_kpa,p3_kpa,x_m,y_m,z_m,qw,qx,qy,qz,"
+         "prox1_n,prox2_n,prox3_n,dist1_n,dist2_n,dist3_n,tau1_nm,tau2_nm,tau3_nm,events\n";
   std::size_t e = 0;
   for (std::size_t i = 0; i < r.series.size(); ++i) {
     const sim::SeriesSample& s = r.series[i];
@@ -36,6 +37,9 @@ std::string series_csv(const sim::TrialResult& r) {
     for (auto c : s.counts) out << ',' << c;
     for (double p : s.max_pressure_kpa) out << ',' << p;
     for (double v : s.object_pose) out << ',' << v;
+    for (double v : s.proximal_force_n) out << ',' << v;
+    for (double v : s.distal_force_n) out << ',' << v;
+    for (double v : s.torque_limit_nm) out << ',' << v;
     out << ',';
     // Events in [t_i, t_{i+1}), "action:reason:finger" separated by ';' (no advance/accept noise).
     bool first = true;
@@ -95,7 +99,13 @@ int run_run(int argc, char** argv) {
   std::cout << result.scenario << ": " << sim::to_string(result.outcome);
   if (result.stop_finger != 0) std::cout << " (F" << result.stop_finger << ")";
   std::cout << "  sim " << result.sim_time_s << " s in " << result.wall_time_s << " s wall ("
-            << result.sim_time_s / result.wall_time_s << "x real time)\n";
+            << result.sim_time_s / result.wall_time_s << "x real time)\n"
+            << "  wall: Bullet stepping " << result.physics_wall_s << " s, tactile "
+            << result.tactile_wall_s << " s, planner " << result.planner_wall_s << " s, rest "
+            << result.wall_time_s - result.physics_wall_s - result.tactile_wall_s -
+                   result.planner_wall_s
+            << " s; framework/Bullet = "
+            << (result.wall_time_s - result.physics_wall_s) / result.physics_wall_s << "\n";
   if (!args.flag("--no-figure")) {
     const std::string cmd =
         "/usr/bin/python3 '" + figure_script().string() + "' '" + out.string() + "' > /dev/null";

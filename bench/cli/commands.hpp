@@ -13,5 +13,10 @@ int run_replay(int argc, char** argv);
 int run_plan(int argc, char** argv);
 int run_run(int argc, char** argv);
 int run_hw(int argc, char** argv);
+int run_sweep(int argc, char** argv);   // cmd_sweep.cpp
+int run_merge(int argc, char** argv);   // cmd_results.cpp
+int run_export(int argc, char** argv);  // cmd_results.cpp
+int run_report(int argc, char** argv);  // cmd_results.cpp
+int run_loop_timing(int argc, char** argv);
 
 }  // namespace fingerbench::cli

@@ -25,6 +25,12 @@ constexpr Subcommand kSubcommands[] = {
     {"run", "run one trial of a scenario in simulation (series, summary, figure)", run_run},
     {"plan", "plan an in-hand object motion and write the finger trajectory CSV", run_plan},
     {"hw", "the BH8-280 over SocketCAN: hw run, hw replay LOG, hw loop-timing", run_hw},
+    {"sweep", "run a sweep file's trials on N threads into a results database", run_sweep},
+    {"merge", "combine the shard databases of one sweep", run_merge},
+    {"export", "export a results database as CSV (pandas, R)", run_export},
+    {"report", "write report.md/.html with rates, intervals and plots of a database", run_report},
+    {"loop-timing", "time the 30 Hz loop in real time (sim or hw): jitter, latency, misses",
+     run_loop_timing},
 };
 
 void print_help(std::ostream& out) {

@@ -56,6 +56,7 @@ void ProgressReporter::update(std::size_t done, double elapsed_s) {
   const int decile = total_ == 0 ? 10 : static_cast<int>(10 * done / total_);
   if (decile <= last_decile_) return;
   last_decile_ = decile;
+  last_printed_done_ = done;
   out_ << "sweep: " << format(done, total_, already_done_, elapsed_s) << '\n' << std::flush;
 }
 
@@ -64,7 +65,7 @@ void ProgressReporter::finish(std::size_t done, double elapsed_s) {
     last_print_s_ = -1.0;
     update(done, elapsed_s);
     out_ << '\n' << std::flush;
-  } else if (total_ == 0 || done < total_) {
+  } else if (total_ == 0 || done != last_printed_done_) {
     out_ << "sweep: " << format(done, total_, already_done_, elapsed_s) << '\n' << std::flush;
   }
 }

@@ -9,7 +9,9 @@
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
+#include <functional>
 #include <map>
+#include <set>
 #include <sstream>
 
 #include <nlohmann/json.hpp>
@@ -44,7 +46,10 @@ struct Accumulator {
     readjustments += readj;
   }
   GroupSummary summary(std::string policy, std::string object, std::string friction) const {
-    GroupSummary g{std::move(policy), std::move(object), std::move(friction)};
+    GroupSummary g;
+    g.policy = std::move(policy);
+    g.object = std::move(object);
+    g.friction = std::move(friction);
     g.trials = trials;
     g.success = wilson_interval(success, trials);
     g.stop = wilson_interval(stop, trials);
@@ -66,6 +71,36 @@ bool friction_less(const std::string& a, const std::string& b) {
   if (xa && yb && x != y) return x < y;
   if (xa != yb) return xa;
   return a < b;
+}
+
+// Friction levels for the tables: the values themselves, or for a numeric axis with more than
+// kMaxLevels distinct values (a random axis) kBins equal-width bins labelled "lo–hi". The
+// plots (results/report/plots.py) bin the same way.
+constexpr std::size_t kMaxLevels = 12;
+constexpr int kBins = 10;
+
+std::function<std::string(const std::string&)> friction_binning(
+    const std::vector<std::string>& values) {
+  std::set<std::string> distinct(values.begin(), values.end());
+  auto identity = [](const std::string& v) { return v; };
+  if (distinct.size() <= kMaxLevels) return identity;
+  std::vector<double> numbers;
+  for (const auto& v : distinct) {
+    double x = 0.0;
+    const auto [end, ec] = std::from_chars(v.data(), v.data() + v.size(), x);
+    if (ec != std::errc{} || end != v.data() + v.size()) return identity;
+    numbers.push_back(x);
+  }
+  const auto [lo_it, hi_it] = std::minmax_element(numbers.begin(), numbers.end());
+  const double lo = *lo_it;
+  const double width = (*hi_it - lo) / kBins > 0.0 ? (*hi_it - lo) / kBins : 1.0;
+  return [lo, width](const std::string& v) {
+    const double x = std::stod(v);
+    const int k = std::min(kBins - 1, static_cast<int>((x - lo) / width));
+    char text[64];
+    std::snprintf(text, sizeof text, "%.3g–%.3g", lo + k * width, lo + (k + 1) * width);
+    return std::string(text);
+  };
 }
 
 std::string fixed(double v, int digits) {
@@ -123,8 +158,9 @@ std::string markdown_table(const std::vector<std::string>& header,
     }
     return s + "\n";
   };
+  // Text columns (policy, object) left, numbers right.
   std::string out = line(header) + "|";
-  for (std::size_t i = 0; i < header.size(); ++i) out += i == 0 ? " --- |" : " ---: |";
+  for (const auto& h : header) out += h == "policy" || h == "object" ? " --- |" : " ---: |";
   out += "\n";
   for (const auto& r : rows) out += line(r);
   return out;
@@ -255,9 +291,11 @@ ReportData compute_report(const std::filesystem::path& db_path) {
     }
   }
 
-  std::vector<std::string> policies, objects;  // in order of first appearance
-  std::map<std::string, Accumulator> per_policy;
-  std::map<std::tuple<std::string, std::string, std::string>, Accumulator> per_group;
+  struct Row {
+    std::string policy, object, friction, outcome;
+    double slip, goal, peak, readjustments;
+  };
+  std::vector<Row> rows;
   Statement q(db,
               "SELECT t.policy, t.object, coalesce((SELECT p.value FROM trial_params p WHERE "
               "p.trial_index = t.trial_index AND p.key = 'object.friction'), CAST(CASE WHEN "
@@ -267,18 +305,26 @@ ReportData compute_report(const std::filesystem::path& db_path) {
               "t.max_pressure_kpa_f3), t.readjustments_f1 + t.readjustments_f2 + "
               "t.readjustments_f3 FROM trials t ORDER BY t.trial_index");
   while (q.step()) {
-    const auto policy = q.text(0);
-    const auto object = q.text(1);
-    if (std::find(policies.begin(), policies.end(), policy) == policies.end()) {
-      policies.push_back(policy);
+    rows.push_back({q.text(0), q.text(1), q.text(2), q.text(3), q.real(4), q.real(5), q.real(6),
+                    q.real(7)});
+  }
+  std::vector<std::string> all_frictions;
+  for (const auto& r : rows) all_frictions.push_back(r.friction);
+  const auto friction_level = friction_binning(all_frictions);
+
+  std::vector<std::string> policies, objects;  // in order of first appearance
+  std::map<std::string, Accumulator> per_policy;
+  std::map<std::tuple<std::string, std::string, std::string>, Accumulator> per_group;
+  for (const auto& r : rows) {
+    if (std::find(policies.begin(), policies.end(), r.policy) == policies.end()) {
+      policies.push_back(r.policy);
     }
-    if (std::find(objects.begin(), objects.end(), object) == objects.end()) {
-      objects.push_back(object);
+    if (std::find(objects.begin(), objects.end(), r.object) == objects.end()) {
+      objects.push_back(r.object);
     }
-    const auto outcome = q.text(3);
-    const double slip = q.real(4), goal = q.real(5), peak = q.real(6), readj = q.real(7);
-    per_policy[policy].add(outcome, slip, goal, peak, readj);
-    per_group[{policy, object, q.text(2)}].add(outcome, slip, goal, peak, readj);
+    per_policy[r.policy].add(r.outcome, r.slip, r.goal, r.peak, r.readjustments);
+    per_group[{r.policy, r.object, friction_level(r.friction)}].add(r.outcome, r.slip, r.goal,
+                                                                    r.peak, r.readjustments);
   }
   for (const auto& p : policies) d.by_policy.push_back(per_policy.at(p).summary(p, "", ""));
   for (const auto& p : policies) {
@@ -324,26 +370,10 @@ std::string report_markdown(const ReportData& d, const std::vector<Plot>& plots)
 std::string report_html(const ReportData& d, const std::vector<Plot>& plots) {
   std::ostringstream out;
   const auto title = html_escape("fingerbench report: " + d.identity.name);
-  std::string summary = summary_line(d);
-  // The Markdown emphasis and code marks of the summary line, as HTML.
-  for (const auto& [from, open, close] :
-       {std::tuple{"**", "<b>", "</b>"}, std::tuple{"`", "<code>", "</code>"}}) {
-    summary = html_escape(summary);
-    bool opening = true;
-    std::string converted;
-    const std::string mark = from;
-    for (std::size_t i = 0; i < summary.size();) {
-      if (summary.compare(i, mark.size(), mark) == 0) {
-        converted += opening ? open : close;
-        opening = !opening;
-        i += mark.size();
-      } else {
-        converted += summary[i++];
-      }
-    }
-    summary = converted;
-    break;  // one pass converts "**"; code marks are left as they are below
-  }
+  const std::string summary =
+      "Sweep <b>" + html_escape(d.identity.name) + "</b> (plan " + d.identity.plan_hash + "): " +
+      std::to_string(d.stored_trials) + " of " + std::to_string(d.identity.plan_trials) +
+      " trials stored, from <code>" + html_escape(d.database) + "</code>.";
   out << "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<title>" << title
       << "</title>\n<style>\nbody{font-family:sans-serif;max-width:1200px;margin:2em auto;"
          "padding:0 1em;color:#222}\ntable{border-collapse:collapse;margin:1em 0;font-size:90%}\n"

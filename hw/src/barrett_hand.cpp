@@ -156,7 +156,8 @@ void BarrettHand::read_cycle(double now_s) {
     return true;
   };
   while (!all_in()) {
-    const auto left = std::chrono::duration_cast<std::chrono::microseconds>(deadline - Clock::now());
+    const auto left =
+        std::chrono::duration_cast<std::chrono::microseconds>(deadline - Clock::now());
     if (left.count() <= 0) break;
     const RecvStatus s = bus_.receive(f, left);
     if (s == RecvStatus::Frame) {

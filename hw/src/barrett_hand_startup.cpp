@@ -175,13 +175,13 @@ void BarrettHand::enter_position_mode() {
     const auto i = static_cast<std::size_t>(m);
     positions_[i] = get_property(puck_of(m), tables_[i].require(Prop::P), "P");
     if (positions_[i] < config_.min_counts[i] || positions_[i] > config_.max_counts[i])
-      throw HandStartupError(puck_name(puck_of(m)) + ": position " +
-                             std::to_string(positions_[i]) + " outside the plausible range");
+      throw HandStartupError(puck_name(puck_of(m)) + ": position " + std::to_string(positions_[i]) +
+                             " outside the plausible range");
   }
   for (int finger = 1; finger <= core::kFingerCount; ++finger)
-    set_property(static_cast<Motor>(finger - 1), Prop::MT,
-                 torque_to_mt(finger, std::min(config_.initial_torque_nm,
-                                               config_.torque_ceiling_nm)));
+    set_property(
+        static_cast<Motor>(finger - 1), Prop::MT,
+        torque_to_mt(finger, std::min(config_.initial_torque_nm, config_.torque_ceiling_nm)));
   // Entering PID holds the present position; targets are then streamed as SET P (LB hand.cpp).
   for (const Motor m : kMotors) set_property(m, Prop::MODE, mode::kPid);
 }

@@ -21,10 +21,14 @@ bool passes(std::span<const CanFilter> filters, std::uint32_t frame_id) {
 
 const char* to_string(BusState s) {
   switch (s) {
-    case BusState::Active: return "error-active";
-    case BusState::Warning: return "error-warning";
-    case BusState::Passive: return "error-passive";
-    case BusState::BusOff: return "bus-off";
+    case BusState::Active:
+      return "error-active";
+    case BusState::Warning:
+      return "error-warning";
+    case BusState::Passive:
+      return "error-passive";
+    case BusState::BusOff:
+      return "bus-off";
   }
   return "unknown";
 }

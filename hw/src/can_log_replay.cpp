@@ -68,9 +68,9 @@ DecodedCanLog decode_can_log(std::span<const CandumpRecord> records, std::string
       last_time = frame.time_s;
       frame.seq = out.tactile.frames.size();
       out.tactile.frames.push_back(std::move(frame));
-    } else if (id && !id.value.group && id.value.from == kHostId &&
-               motor_of_puck(id.value.to, m) && r.frame.dlc >= 4 &&
-               (r.frame.data[0] & 0x7F) == kPositionProp && (r.frame.data[0] & 0x80) != 0) {
+    } else if (id && !id.value.group && id.value.from == kHostId && motor_of_puck(id.value.to, m) &&
+               r.frame.dlc >= 4 && (r.frame.data[0] & 0x7F) == kPositionProp &&
+               (r.frame.data[0] & 0x80) != 0) {
       const auto p = decode_property(r.frame);
       if (!p) fail(source, r, p.error);
       const auto i = static_cast<std::size_t>(m);

@@ -109,7 +109,8 @@ CandumpRecord parse_candump_line(std::string_view line, std::string_view source,
   r.error_frame = id.size() == 8 && (r.raw_id & kErrFlag) != 0;
   if (r.extended && r.raw_id > 0x1FFFFFFF) fail(source, line_no, "extended identifier too large");
   r.frame.id = r.raw_id & kCanSffMask;
-  if (!data.empty() && data.front() == '#') fail(source, line_no, "CAN FD frames are not supported");
+  if (!data.empty() && data.front() == '#')
+    fail(source, line_no, "CAN FD frames are not supported");
   if (!data.empty() && (data.front() == 'R' || data.front() == 'r')) {
     r.rtr = true;
     data.remove_prefix(1);

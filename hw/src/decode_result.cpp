@@ -6,13 +6,20 @@ namespace fingerbench::hw {
 
 const char* to_string(DecodeErrc e) {
   switch (e) {
-    case DecodeErrc::None: return "ok";
-    case DecodeErrc::WrongDlc: return "wrong DLC";
-    case DecodeErrc::WrongKind: return "wrong message kind";
-    case DecodeErrc::WrongSender: return "wrong sender";
-    case DecodeErrc::WrongDestination: return "wrong destination";
-    case DecodeErrc::UnknownSequence: return "unknown sequence number";
-    case DecodeErrc::OutOfRange: return "value out of range";
+    case DecodeErrc::None:
+      return "ok";
+    case DecodeErrc::WrongDlc:
+      return "wrong DLC";
+    case DecodeErrc::WrongKind:
+      return "wrong message kind";
+    case DecodeErrc::WrongSender:
+      return "wrong sender";
+    case DecodeErrc::WrongDestination:
+      return "wrong destination";
+    case DecodeErrc::UnknownSequence:
+      return "unknown sequence number";
+    case DecodeErrc::OutOfRange:
+      return "value out of range";
   }
   return "unknown error";
 }

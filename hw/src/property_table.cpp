@@ -6,17 +6,23 @@ namespace fingerbench::hw {
 
 const char* to_string(Prop p) {
   static constexpr std::array<const char*, static_cast<std::size_t>(Prop::Count)> names = {
-      "VERS", "ROLE", "SN", "ID",  "ERROR", "STAT", "MODE", "TEMP", "CMD",  "T",
-      "MT",   "V",    "MV", "P",   "DP",    "E",    "OT",   "CT",   "M",    "CTS",
-      "PIDX", "HOLD", "TSTOP", "KP", "KD",  "KI",   "IPNM", "JP",   "TACT", "TACTID"};
+      "VERS", "ROLE", "SN",    "ID", "ERROR", "STAT", "MODE", "TEMP", "CMD",  "T",
+      "MT",   "V",    "MV",    "P",  "DP",    "E",    "OT",   "CT",   "M",    "CTS",
+      "PIDX", "HOLD", "TSTOP", "KP", "KD",    "KI",   "IPNM", "JP",   "TACT", "TACTID"};
   const auto i = static_cast<std::size_t>(p);
   return i < names.size() ? names[i] : "?";
 }
 
 bool is_32bit(Prop p) {
   switch (p) {
-    case Prop::P: case Prop::DP: case Prop::E: case Prop::OT: case Prop::CT: case Prop::M:
-    case Prop::CTS: case Prop::JP:
+    case Prop::P:
+    case Prop::DP:
+    case Prop::E:
+    case Prop::OT:
+    case Prop::CT:
+    case Prop::M:
+    case Prop::CTS:
+    case Prop::JP:
       return true;
     default:
       return false;

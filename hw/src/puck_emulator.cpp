@@ -98,7 +98,8 @@ void PuckEmulator::handle_set(int motor, int prop_id, std::int32_t value, FrameS
     model_.home(motor);
     p.hi_polls_left = config_.hi_busy_polls;
     // After HI fingers end IDLE and the spread in PID (fact sheet 2.7.5).
-    p.values[static_cast<std::size_t>(table_.id(Prop::MODE))] = motor == 3 ? mode::kPid : mode::kIdle;
+    p.values[static_cast<std::size_t>(table_.id(Prop::MODE))] =
+        motor == 3 ? mode::kPid : mode::kIdle;
   } else if (prop_id == table_.id(Prop::MODE)) {
     model_.set_mode(motor, value);
   } else if (prop_id == table_.id(Prop::P)) {
@@ -125,7 +126,8 @@ void PuckEmulator::send_tactile(int motor, FrameSink& out) {
       f.raw[static_cast<std::size_t>(k)] =
           tactile_kpa_to_raw(kpa[static_cast<std::size_t>(kCellsPerFullFrame * seq + k)]);
     CanFrame frame = encode_tactile_full(f);
-    if (faults_.corrupt_tactile[m]) frame.data[0] = static_cast<std::uint8_t>(0x70 | (frame.data[0] & 0x0F));
+    if (faults_.corrupt_tactile[m])
+      frame.data[0] = static_cast<std::uint8_t>(0x70 | (frame.data[0] & 0x0F));
     out.emit(frame);
   }
 }

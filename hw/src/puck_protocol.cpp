@@ -130,8 +130,8 @@ void pack_position22(std::int32_t value, std::uint8_t flags, std::uint8_t* out3)
 }
 
 std::int32_t unpack_position22(const std::uint8_t* in3) {
-  const std::uint32_t u = (std::uint32_t{in3[0] & 0x3FU} << 16) | (std::uint32_t{in3[1]} << 8) |
-                          in3[2];
+  const std::uint32_t u =
+      (std::uint32_t{in3[0] & 0x3FU} << 16) | (std::uint32_t{in3[1]} << 8) | in3[2];
   // Sign-extend from bit 21.
   return (u & 0x200000U) != 0 ? static_cast<std::int32_t>(u) - (1 << 22)
                               : static_cast<std::int32_t>(u);
@@ -175,7 +175,7 @@ CanFrame encode_packed_torque(std::uint32_t can_id, int torque_prop_id, const Pa
   f.data[0] = static_cast<std::uint8_t>(0x80 | torque_prop_id);
   std::uint64_t bits = 0;  // 56 bits, slot 1 in the most significant 14
   for (const std::int32_t v : t) {
-    const std::int32_t s = v > kPackedTorqueMax ? kPackedTorqueMax
+    const std::int32_t s = v > kPackedTorqueMax    ? kPackedTorqueMax
                            : v < -kPackedTorqueMax ? -kPackedTorqueMax
                                                    : v;
     bits = (bits << 14) | (static_cast<std::uint32_t>(s) & 0x3FFFU);

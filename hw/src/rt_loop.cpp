@@ -39,16 +39,20 @@ extern "C" void on_stop_signal(int) { g_stop_requested.store(true); }
 struct sigaction g_previous_int {};
 struct sigaction g_previous_term {};
 
-}  // namespace
-
-double RealClock::now_s() {
+double monotonic_s() {
   timespec ts{};
   clock_gettime(CLOCK_MONOTONIC, &ts);
   return static_cast<double>(ts.tv_sec) + static_cast<double>(ts.tv_nsec) * 1e-9;
 }
 
+}  // namespace
+
+RealClock::RealClock() : origin_s_(monotonic_s()) {}
+
+double RealClock::now_s() { return monotonic_s() - origin_s_; }
+
 void RealClock::sleep_until(double t_s) {
-  const timespec ts = to_timespec(t_s);
+  const timespec ts = to_timespec(t_s + origin_s_);
   while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) == EINTR) {
   }
 }
@@ -105,7 +109,8 @@ LoopStats run_periodic(PhasedTask& task, RealClock& clock, const RtConfig& confi
     c.slack_s = next - t_end;
     if (c.slack_s < 0.0) {
       ++stats.deadline_misses;
-      const auto behind = static_cast<std::uint64_t>(std::floor((t_end - next) / stats.period_s)) + 1;
+      const auto behind =
+          static_cast<std::uint64_t>(std::floor((t_end - next) / stats.period_s)) + 1;
       k += behind;
       stats.skipped_periods += behind;
     }
@@ -182,7 +187,8 @@ std::string format_timing_table(const LoopStats& stats, double bitrate) {
   row("command", command);
   row("compute", compute);
   row("slack", slack);
-  std::snprintf(line, sizeof line, "cycles %zu at %.1f Hz, deadline misses %llu (%llu periods skipped)\n",
+  std::snprintf(line, sizeof line,
+                "cycles %zu at %.1f Hz, deadline misses %llu (%llu periods skipped)\n",
                 stats.cycles.size(), 1.0 / stats.period_s,
                 static_cast<unsigned long long>(stats.deadline_misses),
                 static_cast<unsigned long long>(stats.skipped_periods));

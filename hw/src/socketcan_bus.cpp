@@ -156,8 +156,8 @@ RecvStatus SocketCanBus::receive(CanFrame& out, std::chrono::microseconds timeou
       if (errno == ENETDOWN) return RecvStatus::Closed;
       throw_errno("read(" + name_ + ")", errno);
     }
-    const auto remaining = std::chrono::duration_cast<std::chrono::microseconds>(
-        deadline - Clock::now());
+    const auto remaining =
+        std::chrono::duration_cast<std::chrono::microseconds>(deadline - Clock::now());
     if (remaining.count() <= 0) return RecvStatus::Timeout;
     pollfd pfd{fd_, POLLIN, 0};
     const timespec ts = to_timespec(remaining);

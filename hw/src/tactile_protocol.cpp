@@ -78,8 +78,8 @@ Decoded<TactileTop10> decode_tactile_top10(const CanFrame& frame) {
   TactileTop10 out;
   auto check = check_tactile_id<TactileTop10>(frame, kGroupTactTop10, out.puck);
   if (!check) return check;
-  const std::uint32_t map = (std::uint32_t{frame.data[0]} << 16) |
-                            (std::uint32_t{frame.data[1]} << 8) | frame.data[2];
+  const std::uint32_t map =
+      (std::uint32_t{frame.data[0]} << 16) | (std::uint32_t{frame.data[1]} << 8) | frame.data[2];
   int set_bits = 0;
   for (int b = 0; b < 24; ++b) set_bits += static_cast<int>((map >> b) & 1U);
   if (set_bits != 10)

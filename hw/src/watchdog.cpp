@@ -30,8 +30,10 @@ core::FaultStatus Watchdog::update(const CycleObservation& c) {
   if (fault_) return fault_;
   // Most fundamental first: with the bus off every puck also looks silent.
   if (c.bus_off) return fault_ = {core::HandFault::BusOff, -1};
-  if (c.out_of_range_motor != -2) return fault_ = {core::HandFault::ValueOutOfRange, c.out_of_range_motor};
-  if (c.torque_over_motor != -2) return fault_ = {core::HandFault::TorqueOverLimit, c.torque_over_motor};
+  if (c.out_of_range_motor != -2)
+    return fault_ = {core::HandFault::ValueOutOfRange, c.out_of_range_motor};
+  if (c.torque_over_motor != -2)
+    return fault_ = {core::HandFault::TorqueOverLimit, c.torque_over_motor};
   for (std::size_t m = 0; m < silent_.size(); ++m)
     if (silent_[m] > config_.silent_puck_cycles)
       return fault_ = {core::HandFault::PuckSilent, static_cast<int>(m)};

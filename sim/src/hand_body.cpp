@@ -104,9 +104,12 @@ void non_negative(const std::string& field, double v) {
 
 void validate(const HandConfig& c) {
   const kin::HandGeometry& g = c.geometry;
-  for (auto [f, v] : {std::pair{"geometry.aw_m", g.aw_m}, {"geometry.a1_m", g.a1_m},
-                      {"geometry.a2_m", g.a2_m}, {"geometry.a3_m", g.a3_m},
-                      {"geometry.dw_m", g.dw_m}, {"geometry.palm_surface_z_m", g.palm_surface_z_m},
+  for (auto [f, v] : {std::pair{"geometry.aw_m", g.aw_m},
+                      {"geometry.a1_m", g.a1_m},
+                      {"geometry.a2_m", g.a2_m},
+                      {"geometry.a3_m", g.a3_m},
+                      {"geometry.dw_m", g.dw_m},
+                      {"geometry.palm_surface_z_m", g.palm_surface_z_m},
                       {"geometry.palm_half_extent_m", g.palm_half_extent_m},
                       {"geometry.link_width_m", g.link_width_m},
                       {"geometry.proximal_thickness_m", g.proximal_thickness_m},
@@ -131,7 +134,8 @@ void validate(const HandConfig& c) {
                       {"wrist.acceleration_mps2", c.wrist.acceleration_mps2}}) {
     positive(f, v);
   }
-  for (auto [f, v] : {std::pair{"geometry.d3_m", g.d3_m}, {"geometry.phi2_rad", g.phi2_rad},
+  for (auto [f, v] : {std::pair{"geometry.d3_m", g.d3_m},
+                      {"geometry.phi2_rad", g.phi2_rad},
                       {"geometry.phi3_rad", g.phi3_rad},
                       {"drive.default_torque_limit_nm", c.drive.default_torque_limit_nm},
                       {"drive.breakaway_hold_s", c.drive.breakaway_hold_s},
@@ -148,7 +152,8 @@ void validate(const HandConfig& c) {
             "exceeds drive.max_torque_limit_nm");
   }
   for (int i = 0; i < 3; ++i) {
-    if (!std::isfinite(c.masses.palm_com_m[i])) invalid("masses.palm_com_m", c.masses.palm_com_m[i], "must be finite");
+    if (!std::isfinite(c.masses.palm_com_m[i]))
+      invalid("masses.palm_com_m", c.masses.palm_com_m[i], "must be finite");
   }
   if (!c.mount.matrix().allFinite() ||
       !(c.mount.linear() * c.mount.linear().transpose()).isIdentity(1e-9)) {
@@ -225,8 +230,8 @@ void HandBody::build(World& world) {
   const btVector3 zero(0.0, 0.0, 0.0);
   mb_->setupPrismatic(kWristX, m.wrist_link_kg, slide_inertia, -1, btQuaternion::getIdentity(),
                       btVector3(1, 0, 0), zero, zero, true);
-  mb_->setupPrismatic(kWristY, m.wrist_link_kg, slide_inertia, kWristX,
-                      btQuaternion::getIdentity(), btVector3(0, 1, 0), zero, zero, true);
+  mb_->setupPrismatic(kWristY, m.wrist_link_kg, slide_inertia, kWristX, btQuaternion::getIdentity(),
+                      btVector3(0, 1, 0), zero, zero, true);
   const Eigen::Matrix3d mount_r = config_.mount.linear();
   com_offset_[kPalm] = m.palm_com_m;
   mb_->setupPrismatic(kPalm, m.palm_kg, to_bt(box_inertia(m.palm_kg, palm_box(g))), kWristY,
@@ -269,8 +274,8 @@ void HandBody::build(World& world) {
           kin::link_pose(g, f, kin::Link::Distal, q0),
           joint_axis(g, f, kin::Link::Distal, perturb_distal));
   }
-  tip_in_distal_ = kin::link_pose(g, 1, kin::Link::Distal, q0).inverse() *
-                   kin::fingertip_pose(g, 1, q0);
+  tip_in_distal_ =
+      kin::link_pose(g, 1, kin::Link::Distal, q0).inverse() * kin::fingertip_pose(g, 1, q0);
   mb_->finalizeMultiDof();
   mb_->setLinearDamping(0.0);  // Bullet's default angular damping 0.04 would bleed squeeze
   mb_->setAngularDamping(0.0);
@@ -289,8 +294,8 @@ void HandBody::build(World& world) {
   {
     auto palm_shape = std::make_unique<btCompoundShape>();
     btTransform child = btTransform::getIdentity();
-    child.setOrigin(to_bt(Eigen::Vector3d(Eigen::Vector3d(0.0, 0.0, 0.5 * g.palm_surface_z_m) -
-                                          m.palm_com_m)));
+    child.setOrigin(
+        to_bt(Eigen::Vector3d(Eigen::Vector3d(0.0, 0.0, 0.5 * g.palm_surface_z_m) - m.palm_com_m)));
     palm_shape->addChildShape(child, box_shape(palm_box(g)));
     shapes_.push_back(std::move(palm_shape));
     add_collider(world, kPalm, shapes_.back().get(), true);
@@ -359,7 +364,8 @@ void HandBody::command_counts(const core::MotorCounts& target) { target_counts_ 
 
 void HandBody::move_wrist_to(const Eigen::Vector3d& offset_m, double speed_mps) {
   if (!offset_m.allFinite() || !std::isfinite(speed_mps) || speed_mps <= 0.0) {
-    throw std::invalid_argument("HandBody::move_wrist_to: target and speed must be finite, speed > 0");
+    throw std::invalid_argument(
+        "HandBody::move_wrist_to: target and speed must be finite, speed > 0");
   }
   wrist_.goal_m = offset_m;
   wrist_.max_speed_mps = speed_mps;

@@ -94,7 +94,8 @@ std::unique_ptr<btCollisionShape> make_shape(const objects::Primitive& p) {
     case objects::ShapeKind::Sphere:
       return std::make_unique<btSphereShape>(p.size.x());
     case objects::ShapeKind::Cylinder:
-      return std::make_unique<btCylinderShapeZ>(btVector3(p.size.x(), p.size.x(), 0.5 * p.size.z()));
+      return std::make_unique<btCylinderShapeZ>(
+          btVector3(p.size.x(), p.size.x(), 0.5 * p.size.z()));
     case objects::ShapeKind::Capsule:
       return std::make_unique<btCapsuleShapeZ>(p.size.x(), p.size.z());
   }
@@ -155,7 +156,8 @@ ObjectBody::ObjectBody(World& world, const objects::ObjectSpec& spec,
     ball.m_startWorldTransform = start;
     ball.m_friction = std::min(m.friction / shell_mu, kMaxBulletFriction);
     ball.m_rollingFriction = std::min(m.rolling_friction / shell_mu, kMaxBulletFriction);
-    ball.m_restitution = spec_.restitution > 0.0 ? m.restitution / spec_.restitution : m.restitution;
+    ball.m_restitution =
+        spec_.restitution > 0.0 ? m.restitution / spec_.restitution : m.restitution;
     inner_.push_back(std::make_unique<btRigidBody>(ball));
     inner_.back()->setActivationState(DISABLE_DEACTIVATION);
     world_.bullet().addRigidBody(inner_.back().get(), g::kInnerMass,
@@ -164,7 +166,8 @@ ObjectBody::ObjectBody(World& world, const objects::ObjectSpec& spec,
 }
 
 ObjectBody::~ObjectBody() {
-  for (auto it = inner_.rbegin(); it != inner_.rend(); ++it) world_.bullet().removeRigidBody(it->get());
+  for (auto it = inner_.rbegin(); it != inner_.rend(); ++it)
+    world_.bullet().removeRigidBody(it->get());
   world_.bullet().removeRigidBody(body_.get());
 }
 

@@ -51,6 +51,20 @@ core::PolicyParams read_policy_params(const std::optional<io::ConfigMap>& m) {
   return p;
 }
 
+// The scenario's `object_overrides:` mapping as "key=value" texts (values in YAML flow style).
+std::vector<std::string> object_override_texts(const std::optional<io::ConfigMap>& m) {
+  std::vector<std::string> out;
+  if (!m) return out;
+  for (const auto& [key, value] : m->entries()) {
+    if (!value.node().IsScalar() && !value.node().IsSequence())
+      value.fail("must be a number, a string or a [x, y, z] list");
+    YAML::Emitter emitter;
+    emitter << YAML::Flow << value.node();
+    out.push_back(key + "=" + emitter.c_str());
+  }
+  return out;
+}
+
 std::filesystem::path data_root() {
   if (const char* env = std::getenv("FINGERBENCH_DATA_DIR"); env != nullptr && *env != '\0')
     return env;
@@ -99,6 +113,8 @@ Scenario load_scenario(const std::string& name_or_path, std::span<const std::str
   s.effective_yaml = doc.emit();
   s.name = root.string("name", path.stem().string());
   s.description = root.string("description", "");
+  s.object_overrides = object_override_texts(root.optional_mapping("object_overrides"));
+  object_sets.insert(object_sets.begin(), s.object_overrides.begin(), s.object_overrides.end());
   {
     const io::ConfigValue object_name = root.get("object");
     try {
@@ -123,6 +139,8 @@ Scenario load_scenario(const std::string& name_or_path, std::span<const std::str
     s.hand.grasp_torque_nm = hand->positive("grasp_torque_nm", s.hand.grasp_torque_nm);
     s.hand.breakaway_torque_nm = hand->positive("breakaway_torque_nm", s.hand.breakaway_torque_nm);
     s.hand.max_torque_nm = hand->positive("max_torque_nm", s.hand.max_torque_nm);
+    s.hand.stiffness_nm_per_rad =
+        hand->positive("stiffness_nm_per_rad", s.hand.stiffness_nm_per_rad);
     if (s.hand.grasp_torque_nm > s.hand.max_torque_nm)
       hand->get("grasp_torque_nm").fail("exceeds hand.max_torque_nm");
   }
@@ -161,6 +179,14 @@ Scenario load_scenario(const std::string& name_or_path, std::span<const std::str
     s.sensor.noise_std_kpa = sensor->non_negative("noise_std_kpa", 0.0);
     s.sensor.drift_kpa_per_sqrt_s = sensor->non_negative("drift_kpa_per_sqrt_s", 0.0);
     s.sensor.dead_fraction = sensor->number("dead_fraction", 0.0, {0.0, 1.0});
+  }
+  if (const auto tactile = root.optional_mapping("tactile")) {
+    CompliantLayer& l = s.tactile_layer;
+    l.thickness_m = tactile->positive("layer_thickness_mm", l.thickness_m * 1e3) * 1e-3;
+    l.exponent = tactile->number("layer_exponent", l.exponent, {0.1, 4.0});
+    l.fallback_sigma_m = tactile->positive("fallback_sigma_mm", l.fallback_sigma_m * 1e3) * 1e-3;
+    l.fallback_max_gap_m =
+        tactile->non_negative("fallback_max_gap_mm", l.fallback_max_gap_m * 1e3) * 1e-3;
   }
   if (const auto physics = root.optional_mapping("physics")) {
     s.physics.rate_hz = physics->number("rate_hz", s.physics.rate_hz, {60.0, 10000.0});
@@ -221,6 +247,7 @@ nlohmann::json scenario_params_json(const Scenario& s) {
   j["scenario"] = s.name;
   j["scenario_source"] = s.source;
   j["object"] = object_json(s.object);
+  j["object_overrides"] = s.object_overrides;
   j["policy"] = s.policy;
   nlohmann::json th;
   for (std::size_t f = 0; f < 3; ++f) {
@@ -244,7 +271,8 @@ nlohmann::json scenario_params_json(const Scenario& s) {
   j["hand"] = {{"tactile_layout", s.hand.layout == LayoutChoice::Pps ? "pps" : "bh8-280"},
                {"grasp_torque_nm", s.hand.grasp_torque_nm},
                {"breakaway_torque_nm", s.hand.breakaway_torque_nm},
-               {"max_torque_nm", s.hand.max_torque_nm}};
+               {"max_torque_nm", s.hand.max_torque_nm},
+               {"stiffness_nm_per_rad", s.hand.stiffness_nm_per_rad}};
   if (s.hand.spread_rad) j["hand"]["spread_rad"] = *s.hand.spread_rad;
   j["grasp"] = {{"close_time_s", s.grasp.close_time_s},
                 {"settle_time_s", s.grasp.settle_time_s},
@@ -271,6 +299,10 @@ nlohmann::json scenario_params_json(const Scenario& s) {
                  {"min_kpa", s.sensor.range.min_kpa},
                  {"max_kpa", s.sensor.range.max_kpa},
                  {"step_kpa", s.sensor.range.step_kpa}};
+  j["tactile"] = {{"layer_thickness_m", s.tactile_layer.thickness_m},
+                  {"layer_exponent", s.tactile_layer.exponent},
+                  {"fallback_sigma_m", s.tactile_layer.fallback_sigma_m},
+                  {"fallback_max_gap_m", s.tactile_layer.fallback_max_gap_m}};
   j["physics"] = {{"rate_hz", s.physics.rate_hz},
                   {"solver_iterations", s.physics.solver_iterations},
                   {"friction_anchors", s.physics.friction_anchors},

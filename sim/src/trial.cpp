@@ -6,8 +6,6 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <cstdio>
-#include <cstdlib>
 #include <limits>
 #include <optional>
 
@@ -103,6 +101,22 @@ const char* to_string(TrialOutcome o) {
   return "?";
 }
 
+TaskPhaseResult run_task_phase_simulated(TaskPhase& phase) {
+  SimClock clock(phase.scene);
+  core::TaskLoop loop(phase.hand, phase.policy, phase.trajectory, phase.events, phase.config);
+  loop.start(clock.now_s());
+  TaskPhaseResult result;
+  while (loop.tick(clock.now_s())) {
+    if (!phase.after_tick(loop.outcome())) {
+      result.dropped = true;
+      break;
+    }
+    clock.sleep_until(loop.next_tick_s());
+  }
+  result.outcome = loop.outcome();
+  return result;
+}
+
 TrialResult run_trial(const TrialRequest& request) {
   const auto wall_start = std::chrono::steady_clock::now();
   Scenario s = load_scenario(request.scenario, override_texts(request));
@@ -117,12 +131,14 @@ TrialResult run_trial(const TrialRequest& request) {
   hand_config.drive.default_torque_limit_nm = s.hand.grasp_torque_nm;
   hand_config.drive.breakaway_torque_nm = s.hand.breakaway_torque_nm;
   hand_config.drive.max_torque_limit_nm = s.hand.max_torque_nm;
+  hand_config.drive.stiffness_nm_per_rad = s.hand.stiffness_nm_per_rad;
   // The arm presents the hand from the side, as in the paper's set-up: the palm normal horizontal
   // (world +x) and the palm's x axis up, so a standing object (whose z the planner puts along the
   // palm's x) stands on the table between the fingers and gravity pulls along the palm's -x.
   hand_config.mount = Eigen::Isometry3d::Identity();
   hand_config.mount.linear() << 0, 0, 1, 0, -1, 0, 1, 0, 0;
   hand_config.mount.translation() = Eigen::Vector3d(0.0, 0.0, 0.25);
+  const auto planner_start = std::chrono::steady_clock::now();
   PlanSetup setup = default_setup(s.object, hand_config.geometry);
   if (s.hand.spread_rad) setup.spread_rad = *s.hand.spread_rad;
   if (s.grasp.object_in_palm_m) setup.object_pose.translation() = *s.grasp.object_in_palm_m;
@@ -133,6 +149,8 @@ TrialResult run_trial(const TrialRequest& request) {
   planner_options.on_unreachable = UnreachablePolicy::Truncate;
   const core::MotorCounts touch =
       nominal_grasp(s.object, setup.object_pose, setup.spread_rad, planner_options);
+  double planner_wall_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - planner_start).count();
 
   SceneConfig scene_config;
   scene_config.physics = s.physics;
@@ -146,17 +164,10 @@ TrialResult run_trial(const TrialRequest& request) {
   sim_hand_config.layout = s.hand.layout == LayoutChoice::Pps ? core::TactileLayout::pps_robotouch()
                                                               : core::TactileLayout::bh8_280();
   sim_hand_config.tactile.sensor = s.sensor;
+  sim_hand_config.tactile.layer = s.tactile_layer;
   sim_hand_config.tactile_rate_hz = s.task.tactile_rate_hz;
   SimHand hand(scene, sim_hand_config);
   SimClock clock(scene);
-  if (std::getenv("FB_DEBUG")) {
-    const Eigen::Isometry3d op = scene.hand().palm_pose().inverse() * scene.object_pose();
-    std::fprintf(stderr, "palm %g %g %g  obj-in-palm %g %g %g setup %g %g %g table %g touch %d %d %d %d\n",
-                 scene.hand().palm_pose().translation().x(), scene.hand().palm_pose().translation().y(),
-                 scene.hand().palm_pose().translation().z(), op.translation().x(), op.translation().y(),
-                 op.translation().z(), setup.object_pose.translation().x(), setup.object_pose.translation().y(),
-                 setup.object_pose.translation().z(), scene_config.table.top_z_m, touch[0], touch[1], touch[2], touch[3]);
-  }
   TrialRecorder recorder(scene, hand, request.record_series, s.task.tactile_rate_hz);
 
   // 1. Pre-shape the spread with the fingers open, then close past the nominal touch so the
@@ -183,7 +194,10 @@ TrialResult run_trial(const TrialRequest& request) {
   Grasp grasp;
   grasp.counts = target;
   grasp.object_pose = scene.hand().palm_pose().inverse() * scene.object_pose();
+  const auto plan_start = std::chrono::steady_clock::now();
   const Plan plan = plan_path(s.object, grasp, setup.path, planner_options, s.planner_errors);
+  planner_wall_s +=
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - plan_start).count();
   std::vector<core::MotorCounts> trajectory = plan.trajectory();
   if (!trajectory.empty()) trajectory.erase(trajectory.begin());  // [0] is the grasp itself
 
@@ -193,22 +207,21 @@ TrialResult run_trial(const TrialRequest& request) {
   core::TaskConfig task_config;
   task_config.tactile_rate_hz = s.task.tactile_rate_hz;
   task_config.timeout_s = s.task.timeout_s;
-  core::TaskLoop loop(hand, *policy, trajectory, recorder, task_config);
-  loop.start(clock.now_s());
   const double task_start_s = scene.time_s();
-  bool dropped = false;
   recorder.begin_task();
-  while (loop.tick(clock.now_s())) {
-    recorder.after_tick(loop.outcome());
-    if (scene.object_pose().translation().z() < lifted_z - s.task.drop_distance_m ||
-        !scene.any_finger_touching()) {
-      dropped = true;
-      break;
-    }
-    clock.sleep_until(loop.next_tick_s());
-  }
+  const auto held_after_tick = [&](const core::TaskOutcome& so_far) {
+    recorder.after_tick(so_far);
+    const bool dropped_now =
+        scene.object_pose().translation().z() < lifted_z - s.task.drop_distance_m ||
+        !scene.any_finger_touching();
+    return !dropped_now;
+  };
+  TaskPhase phase{scene, hand, *policy, trajectory, recorder, task_config, held_after_tick};
+  const TaskPhaseResult task =
+      request.task_driver ? request.task_driver(phase) : run_task_phase_simulated(phase);
+  bool dropped = task.dropped;
   const double task_end_s = scene.time_s();
-  const core::TaskOutcome outcome = loop.outcome();
+  const core::TaskOutcome& outcome = task.outcome;
 
   // 5. Hold still, then judge from ground truth.
   recorder.set_phase("hold");
@@ -270,6 +283,8 @@ TrialResult run_trial(const TrialRequest& request) {
                           {"compiler", __VERSION__}};
   r.sim_time_s = scene.time_s();
   r.physics_wall_s = scene.stepping_wall_s();
+  r.tactile_wall_s = hand.tactile_wall_s();
+  r.planner_wall_s = planner_wall_s;
   r.events = recorder.take_events();
   r.series = recorder.take_series();
   r.wall_time_s =

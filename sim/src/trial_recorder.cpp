@@ -67,6 +67,12 @@ void TrialRecorder::sample() {
                    q.x(),
                    q.y(),
                    q.z()};
+  const HandContactForces& c = scene_.contacts();
+  for (std::size_t f = 0; f < core::kFingerCount; ++f) {
+    s.proximal_force_n[f] = c.proximal_object_n[f];
+    s.distal_force_n[f] = c.distal_object_n[f];
+    s.torque_limit_nm[f] = hand_.torque_limit(static_cast<int>(f) + 1);
+  }
   s.phase = phase_;
   series_.push_back(std::move(s));
 }

@@ -39,7 +39,8 @@ void validate(const PhysicsConfig& c) {
   check_range("PhysicsConfig.solver_iterations", c.solver_iterations, 1.0, 1000.0);
   check_range("PhysicsConfig.contact_erp", c.contact_erp, 0.0, 1.0);
   check_range("PhysicsConfig.friction_erp", c.friction_erp, 0.0, 1.0);
-  for (int i = 0; i < 3; ++i) check_range("PhysicsConfig.gravity_mps2", c.gravity_mps2[i], -100, 100);
+  for (int i = 0; i < 3; ++i)
+    check_range("PhysicsConfig.gravity_mps2", c.gravity_mps2[i], -100, 100);
 }
 
 void validate(const TableConfig& c) {

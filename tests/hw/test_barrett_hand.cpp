@@ -162,8 +162,8 @@ INSTANTIATE_TEST_SUITE_P(
         FaultCase{"position range",
                   [](Rig& r) { r.emulator.faults().position_out_of_range[1] = true; },
                   HandFault::ValueOutOfRange, 1, 1},
-        FaultCase{"bus-off", [](Rig& r) { r.bus.set_state(BusState::BusOff); },
-                  HandFault::BusOff, -1, 1},
+        FaultCase{"bus-off", [](Rig& r) { r.bus.set_state(BusState::BusOff); }, HandFault::BusOff,
+                  -1, 1},
         FaultCase{"torque", [](Rig& r) { r.hand.set_torque_limit(3, 2.6); },
                   HandFault::TorqueOverLimit, 2, 1}),
     [](const auto& test_info) {

@@ -108,7 +108,8 @@ TEST(Candump, LoggedHandRunDecodesBackToItsTactileFrames) {
 }
 
 TEST(Candump, CorruptHandFrameInLogIsAnError) {
-  const std::string text = "(1.000000) can0 569#0000000000000000\n(1.000100) can0 569#7000000000000000\n";
+  const std::string text =
+      "(1.000000) can0 569#0000000000000000\n(1.000100) can0 569#7000000000000000\n";
   const auto records = parse_candump(text, "bad.log");
   try {
     decode_can_log(records, "bad.log");

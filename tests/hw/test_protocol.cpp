@@ -82,8 +82,7 @@ TEST(PuckProperties, SignExtension) {
 }
 
 TEST(PuckProperties, RejectsNonsense) {
-  EXPECT_EQ(decode_property(frame_of(0x566, {0x88, 0x00, 0x03})).error.code,
-            DecodeErrc::WrongDlc);
+  EXPECT_EQ(decode_property(frame_of(0x566, {0x88, 0x00, 0x03})).error.code, DecodeErrc::WrongDlc);
   EXPECT_EQ(decode_property(frame_of(0x566, {})).error.code, DecodeErrc::WrongDlc);
   // A value without the 0x80 flag.
   EXPECT_EQ(decode_property(frame_of(0x566, {0x08, 0x00, 0x03, 0x00})).error.code,

@@ -68,7 +68,7 @@ TEST(SocketCanPair, SoftwareFiltersAndIgnoredFrames) {
   // libbarrett's filter: drop frames whose FROM field is the host.
   const CanFilter not_from_host{0x000, 0x3E0, true};
   p.bus.set_filters({&not_from_host, 1});
-  p.write_raw(raw_frame(0x405, {0x30}));                 // from host: dropped
+  p.write_raw(raw_frame(0x405, {0x30}));                  // from host: dropped
   p.write_raw(raw_frame(0x12345678 | CAN_EFF_FLAG, {}));  // extended: ignored
   p.write_raw(raw_frame(0x566, {0x88, 0x00, 0x03, 0x00}));
   CanFrame out;
@@ -79,8 +79,8 @@ TEST(SocketCanPair, SoftwareFiltersAndIgnoredFrames) {
 
 TEST(SocketCanPair, ErrorFramesReportBusOffAndRestart) {
   Pair p = Pair::make();
-  can_frame passive = raw_frame(CAN_ERR_FLAG | CAN_ERR_CRTL, {0, CAN_ERR_CRTL_TX_PASSIVE, 0, 0, 0,
-                                                              0, 0, 0});
+  can_frame passive =
+      raw_frame(CAN_ERR_FLAG | CAN_ERR_CRTL, {0, CAN_ERR_CRTL_TX_PASSIVE, 0, 0, 0, 0, 0, 0});
   p.write_raw(passive);
   CanFrame out;
   EXPECT_EQ(p.bus.receive(out, microseconds(2000)), RecvStatus::Timeout);

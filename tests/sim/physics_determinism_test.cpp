@@ -26,11 +26,12 @@ void hash_pose(std::uint64_t& h, const Eigen::Isometry3d& t) {
 
 // Close, lift and hold the box with a loose ball (the most chaotic scene); hash every link and
 // body pose at the end.
-std::uint64_t run_box_scene() {
+std::uint64_t run_box_scene(double torque_offset_nm = 0.0) {
   const objects::ObjectSpec box =
       scenes::box_with_ball(Eigen::Vector3d(0.08, 0.08, 0.1), 0.006, 0.15, 0.015, 0.16, 0.6);
   Scene scene(scenes::side_grasp_scene(box, 0.05, 0.04));
-  for (int f = 1; f <= core::kFingerCount; ++f) scene.hand().set_torque_limit(f, 0.6);
+  for (int f = 1; f <= core::kFingerCount; ++f)
+    scene.hand().set_torque_limit(f, 0.6 + torque_offset_nm);
   scene.hand().command_counts(scenes::close_all());
   scene.step_until(1.0);
   scene.hand().move_wrist_by(Eigen::Vector3d(0.02, 0.0, 0.05), 0.1);
@@ -59,14 +60,8 @@ TEST(PhysicsDeterminism, SameScenarioTwiceGivesBitIdenticalPoses) {
 }
 
 TEST(PhysicsDeterminism, ADifferentInputGivesADifferentHash) {
-  // Guards the hash itself: a one-count change in one command must show.
-  const std::uint64_t reference = run_box_scene();
-  const objects::ObjectSpec box =
-      scenes::box_with_ball(Eigen::Vector3d(0.08, 0.08, 0.1), 0.006, 0.15, 0.015, 0.16, 0.6);
-  Scene scene(scenes::side_grasp_scene(box, 0.05, 0.04));
-  std::uint64_t h = 14695981039346656037ULL;
-  hash_pose(h, scene.object_pose());
-  EXPECT_NE(h, reference);
+  // Guards the hash itself: a 1 uN*m change of the squeeze must show.
+  EXPECT_NE(run_box_scene(0.0), run_box_scene(1e-6));
 }
 
 }  // namespace

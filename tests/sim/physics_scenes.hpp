@@ -99,9 +99,8 @@ inline SceneConfig side_grasp_scene(const objects::ObjectSpec& object, double ha
   r.col(2) = Eigen::Vector3d::UnitX();
   c.hand.mount = Eigen::Isometry3d::Identity();
   c.hand.mount.linear() = r;
-  c.hand.mount.translation() =
-      Eigen::Vector3d(-(half_width_m + gap_m + c.hand.geometry.palm_surface_z_m), 0.0,
-                      half_height_m);
+  c.hand.mount.translation() = Eigen::Vector3d(
+      -(half_width_m + gap_m + c.hand.geometry.palm_surface_z_m), 0.0, half_height_m);
   return c;
 }
 

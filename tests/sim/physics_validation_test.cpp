@@ -76,8 +76,7 @@ TEST(PhysicsValidation, BadCommandsThrowOrLatchAFault) {
   EXPECT_THROW(hand.set_torque_limit(1, kNaN), std::invalid_argument);
   EXPECT_THROW(hand.set_torque_limit(1, -0.1), std::invalid_argument);
   EXPECT_THROW(hand.set_torque_limit(4, 0.5), std::invalid_argument);
-  EXPECT_THROW(scene.hand().move_wrist_by(Eigen::Vector3d(0, 0, kNaN), 0.1),
-               std::invalid_argument);
+  EXPECT_THROW(scene.hand().move_wrist_by(Eigen::Vector3d(0, 0, kNaN), 0.1), std::invalid_argument);
   SimClock clock(scene);
   EXPECT_THROW(clock.sleep_until(kNaN), std::invalid_argument);
   EXPECT_FALSE(hand.fault());

@@ -26,6 +26,7 @@ class ProgressReporter {
   std::size_t total_;
   std::size_t already_done_;
   int last_decile_ = 0;
+  std::size_t last_printed_done_ = static_cast<std::size_t>(-1);
   double last_print_s_ = -1.0;
   std::size_t last_width_ = 0;
 };

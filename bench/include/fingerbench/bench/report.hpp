@@ -16,7 +16,9 @@ namespace fingerbench::bench {
 struct GroupSummary {
   std::string policy;
   std::string object;    // "" in the per-policy table
-  std::string friction;  // the object's friction coefficient as swept or in force; "" per policy
+  // The object's friction coefficient as swept or in force ("" per policy); for a random axis
+  // (more than 12 distinct values) a bin "lo–hi" of 10 equal-width bins.
+  std::string friction;
   int trials = 0;
   Proportion success;   // outcome "completed"
   Proportion stop;      // "weak_contact_stop" or "pressure_change_stop"

@@ -34,14 +34,14 @@ enum class SafeAction : std::uint8_t {
 struct BarrettHandConfig {
   // Start-up (all bounded).
   bool wake = true;
-  std::chrono::milliseconds wake_gap{10};      // between STAT = 2 to successive pucks (libbarrett)
-  std::chrono::milliseconds wake_settle{1000}; // before polling STAT
+  std::chrono::milliseconds wake_gap{10};       // between STAT = 2 to successive pucks (libbarrett)
+  std::chrono::milliseconds wake_settle{1000};  // before polling STAT
   std::chrono::microseconds property_timeout{50000};
   int property_attempts = 3;
-  bool initialise = true;                      // HI (homes the hand: it moves!)
+  bool initialise = true;  // HI (homes the hand: it moves!)
   std::chrono::milliseconds hi_poll{100};
-  std::chrono::milliseconds hi_timeout{10000}; // per HI stage (fingers, then spread)
-  bool require_tactile = true;                 // refuse to start without all four pads
+  std::chrono::milliseconds hi_timeout{10000};  // per HI stage (fingers, then spread)
+  bool require_tactile = true;                  // refuse to start without all four pads
   // Loop.
   std::chrono::microseconds read_timeout{5000};  // bound of read_cycle's waits
   // Torque (N*m at the proximal joint; MT = tau * IPNM / 125, saturated at 8191).
@@ -71,7 +71,7 @@ struct PuckInfo {
 struct HandCounters {
   std::uint64_t cycles = 0;
   std::uint64_t decode_errors = 0;
-  std::uint64_t late_frames = 0;   // replies that arrived after their cycle's read window
+  std::uint64_t late_frames = 0;  // replies that arrived after their cycle's read window
   std::uint64_t send_failures = 0;
   std::uint64_t tactile_frames = 0;  // complete hand frames published
 };

@@ -25,7 +25,7 @@ struct CandumpRecord {
   bool extended = false;
   bool rtr = false;
   bool error_frame = false;
-  CanFrame frame;  // id = raw_id & 0x7FF for standard frames
+  CanFrame frame;        // id = raw_id & 0x7FF for standard frames
   std::size_t line = 0;  // line number in the source (parse_candump)
   double time_s() const { return static_cast<double>(sec) + static_cast<double>(nsec) * 1e-9; }
 };

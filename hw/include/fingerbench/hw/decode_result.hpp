@@ -10,12 +10,12 @@ namespace fingerbench::hw {
 
 enum class DecodeErrc : std::uint8_t {
   None,
-  WrongDlc,         // payload length not allowed for this message
-  WrongKind,        // e.g. a GET where a reply was expected, missing 0x80 flag, wrong property
-  WrongSender,      // FROM field not a puck of this hand
-  WrongDestination, // directed where a group was expected, or the wrong group
-  UnknownSequence,  // tactile frame number outside 0..4
-  OutOfRange,       // a field outside its encodable or plausible range
+  WrongDlc,          // payload length not allowed for this message
+  WrongKind,         // e.g. a GET where a reply was expected, missing 0x80 flag, wrong property
+  WrongSender,       // FROM field not a puck of this hand
+  WrongDestination,  // directed where a group was expected, or the wrong group
+  UnknownSequence,   // tactile frame number outside 0..4
+  OutOfRange,        // a field outside its encodable or plausible range
 };
 const char* to_string(DecodeErrc e);
 

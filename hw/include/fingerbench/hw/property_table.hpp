@@ -10,8 +10,36 @@
 namespace fingerbench::hw {
 
 enum class Prop : std::uint8_t {
-  VERS, ROLE, SN, ID, ERROR, STAT, MODE, TEMP, CMD, T, MT, V, MV, P, DP, E, OT, CT, M, CTS,
-  PIDX, HOLD, TSTOP, KP, KD, KI, IPNM, JP, TACT, TACTID,
+  VERS,
+  ROLE,
+  SN,
+  ID,
+  ERROR,
+  STAT,
+  MODE,
+  TEMP,
+  CMD,
+  T,
+  MT,
+  V,
+  MV,
+  P,
+  DP,
+  E,
+  OT,
+  CT,
+  M,
+  CTS,
+  PIDX,
+  HOLD,
+  TSTOP,
+  KP,
+  KD,
+  KI,
+  IPNM,
+  JP,
+  TACT,
+  TACTID,
   Count
 };
 const char* to_string(Prop p);

@@ -37,7 +37,9 @@ class StaticHandModel final : public EmulatedHandModel {
  public:
   std::array<std::int32_t, 4> counts{};
   std::array<std::array<double, kCellsPerPad>, 4> kpa{};
-  std::int32_t position_counts(int motor) override { return counts[static_cast<std::size_t>(motor)]; }
+  std::int32_t position_counts(int motor) override {
+    return counts[static_cast<std::size_t>(motor)];
+  }
   void pad_pressures_kpa(int motor, std::span<double, kCellsPerPad> out) override {
     const auto& pad = kpa[static_cast<std::size_t>(motor)];
     for (std::size_t k = 0; k < out.size(); ++k) out[k] = pad[k];

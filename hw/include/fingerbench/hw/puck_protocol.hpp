@@ -56,9 +56,9 @@ CanFrame encode_set(std::uint32_t can_id, int prop_id, std::int32_t value, SetWi
 struct PropertyMessage {
   CanId id;
   int prop_id = 0;
-  bool is_set = false;      // bit 7 of byte 0 (replies carry the SET layout, so they have it too)
-  bool has_value = false;   // DLC 4 or 6
-  std::int32_t value = 0;   // sign-extended from bit 15 (DLC 4) or bit 31 (DLC 6)
+  bool is_set = false;     // bit 7 of byte 0 (replies carry the SET layout, so they have it too)
+  bool has_value = false;  // DLC 4 or 6
+  std::int32_t value = 0;  // sign-extended from bit 15 (DLC 4) or bit 31 (DLC 6)
 };
 // Any property frame: DLC 1 (GET), 4 or 6 (SET / reply). Other lengths are errors.
 Decoded<PropertyMessage> decode_property(const CanFrame& frame);

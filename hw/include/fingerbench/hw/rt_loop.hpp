@@ -12,17 +12,22 @@
 
 namespace fingerbench::hw {
 
+// CLOCK_MONOTONIC in seconds since the clock was made (so task times read as run times).
 class RealClock final : public core::Clock {
  public:
-  double now_s() override;                   // CLOCK_MONOTONIC
-  void sleep_until(double t_s) override;     // absolute, resumes after signals
+  RealClock();
+  double now_s() override;
+  void sleep_until(double t_s) override;  // absolute deadline, resumes after signals
+
+ private:
+  double origin_s_ = 0.0;
 };
 
 struct RtConfig {
   double rate_hz = 30.0;
-  bool realtime = true;          // try SCHED_FIFO and mlockall
+  bool realtime = true;  // try SCHED_FIFO and mlockall
   int fifo_priority = 80;
-  std::uint64_t max_cycles = 0;  // 0 = until the task ends or a stop is requested
+  std::uint64_t max_cycles = 0;           // 0 = until the task ends or a stop is requested
   std::size_t reserve_cycles = 30 * 660;  // timing records preallocated (no allocation in loop)
 };
 
@@ -53,7 +58,7 @@ struct CycleTiming {
   double read_s = 0.0;      // phase durations
   double decide_s = 0.0;
   double command_s = 0.0;
-  double slack_s = 0.0;     // next deadline - end of command (negative: missed)
+  double slack_s = 0.0;  // next deadline - end of command (negative: missed)
   CycleTraffic traffic{};
 };
 

@@ -25,7 +25,7 @@ std::uint16_t tactile_kpa_to_raw(double kpa);
 
 struct TactileFullFrame {
   std::uint8_t puck = 0;
-  std::uint8_t seq = 0;                            // 0..4; first cell = 5 * seq
+  std::uint8_t seq = 0;  // 0..4; first cell = 5 * seq
   std::array<std::uint16_t, kCellsPerFullFrame> raw{};
   int valid_cells() const { return seq == kFullFramesPerPad - 1 ? 4 : 5; }
 };

@@ -53,7 +53,7 @@ struct HandContactForces {
   std::array<double, core::kFingerCount> distal_object_n{};
   double palm_object_n = 0.0;
   std::array<double, core::kFingerCount> proximal_any_n{};  // vs anything (object, table)
-  std::array<bool, core::kFingerCount> finger_touching{};  // a contact point within touch distance
+  std::array<bool, core::kFingerCount> finger_touching{};   // a contact point within touch distance
 };
 
 class HandBody {
@@ -77,7 +77,7 @@ class HandBody {
   void move_wrist_by(const Eigen::Vector3d& delta_m, double speed_mps);
   void move_wrist_to(const Eigen::Vector3d& offset_m, double speed_mps);  // offset from mount
   bool wrist_moving() const { return wrist_.speed_mps > 0.0 || wrist_.remaining_m() > 0.0; }
-  Eigen::Vector3d wrist_offset_m() const;          // measured slide positions
+  Eigen::Vector3d wrist_offset_m() const;  // measured slide positions
   Eigen::Vector3d wrist_command_offset_m() const { return wrist_.position_m; }
 
   // ---- stepping (called by Scene around World::step) --------------------------------------

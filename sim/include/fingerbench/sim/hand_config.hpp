@@ -9,13 +9,14 @@
 namespace fingerbench::sim {
 
 struct HandMassConfig {
-  double palm_kg = 0.60858;      // FS 1.6: frame W with palm pad (W-MASS v5)
+  double palm_kg = 0.60858;  // FS 1.6: frame W with palm pad (W-MASS v5)
   // FS 1.6 palm COM (W-MASS v5, frame W), m in the palm frame.
   Eigen::Vector3d palm_com_m{5.0e-5, -4.46e-3, 0.03727};
-  double knuckle_kg = 0.14109;   // FS 1.6: JHU prox_link (F1, F2 spread knuckles)
+  double knuckle_kg = 0.14109;    // FS 1.6: JHU prox_link (F1, F2 spread knuckles)
   double proximal_kg = 0.062139;  // FS 1.6: JHU med_link
   double distal_kg = 0.041377;    // FS 1.6: JHU dist_link
-  double wrist_link_kg = 0.5;     // the two massless-in-reality wrist slides (estimate; stiffly driven)
+  // The two wrist slides (massless in reality; stiffly driven, so the value hardly matters).
+  double wrist_link_kg = 0.5;
 };
 
 // The puck in position mode, as seen at the joints. A PD on the joint angle whose torque saturates
@@ -30,8 +31,8 @@ struct FingerDriveConfig {
   // 25 mrad (1.4 deg, ~2000 counts) of error. Below saturation the squeeze is stiffness * error,
   // so contact force decays smoothly as a planner's targets drift out of the object.
   double stiffness_nm_per_rad = 20.0;
-  double speed_gain_per_s = 20.0;   // error (rad) -> target velocity (rad/s)
-  double max_speed_rad_s = 2.0;     // ~140 deg in 1.2 s, the BH8-280's closing time (estimate)
+  double speed_gain_per_s = 20.0;  // error (rad) -> target velocity (rad/s)
+  double max_speed_rad_s = 2.0;    // ~140 deg in 1.2 s, the BH8-280's closing time (estimate)
   // TorqueSwitch (FS 1.2): the proximal link is blocked (in contact) and the drive torque exceeds
   // breakaway_torque_nm for breakaway_hold_s -> the proximal clutch slips: it keeps pressing with
   // the breakaway torque while the distal, driven by the same motor through its own worm, closes
@@ -47,7 +48,7 @@ struct FingerDriveConfig {
   // Coupling before breakaway: btMultiBodyGearConstraint distal = proximal / 3 (FS 1.1), as stiff
   // as the worm drive; this caps the torque the coupling transmits (estimate).
   double coupling_max_torque_nm = 10.0;
-  double spread_torque_nm = 3.0;   // spread is held (HOLD=1 in OWD) (estimate)
+  double spread_torque_nm = 3.0;  // spread is held (HOLD=1 in OWD) (estimate)
   double spread_stiffness_nm_per_rad = 100.0;
   double spread_max_speed_rad_s = 1.0;
   double link_friction = 1.0;  // Bullet multiplies: effective μ = object friction (object_body.hpp)
@@ -56,7 +57,7 @@ struct FingerDriveConfig {
 // The arm: three prismatic slides (world x, y, z) from a fixed base carry the palm, so the hand is
 // moved with physical velocities (a teleported base would not drag the object).
 struct WristConfig {
-  double max_force_n = 400.0;     // per slide (estimate: far above hand + object weight)
+  double max_force_n = 400.0;         // per slide (estimate: far above hand + object weight)
   double position_gain_per_s = 30.0;  // profile position error (m) -> extra velocity (m/s)
   double default_speed_mps = 0.05;
   double acceleration_mps2 = 0.5;  // trapezoidal profile, no velocity step at the start of a lift
@@ -73,13 +74,15 @@ struct HandConfig {
 
   static Eigen::Isometry3d default_mount() {
     Eigen::Isometry3d m = Eigen::Isometry3d::Identity();
-    m.linear() = Eigen::AngleAxisd(3.14159265358979323846, Eigen::Vector3d::UnitX()).toRotationMatrix();
+    m.linear() =
+        Eigen::AngleAxisd(3.14159265358979323846, Eigen::Vector3d::UnitX()).toRotationMatrix();
     m.translation() = Eigen::Vector3d(0.0, 0.0, 0.25);
     return m;
   }
 };
 
-// Throws std::invalid_argument naming the field ("HandConfig.drive.breakaway_torque_nm = nan: ...").
+// Throws std::invalid_argument naming the field ("HandConfig.drive.breakaway_torque_nm = nan:
+// ...").
 void validate(const HandConfig& c);
 
 }  // namespace fingerbench::sim

@@ -19,6 +19,7 @@
 #include "fingerbench/sim/physics_config.hpp"
 #include "fingerbench/sim/planner.hpp"
 #include "fingerbench/sim/sensor_model.hpp"
+#include "fingerbench/sim/tactile_model.hpp"
 
 namespace fingerbench::sim {
 
@@ -30,6 +31,7 @@ struct HandSetup {
   double grasp_torque_nm = 0.35;     // torque limit of every finger while closing and lifting
   double breakaway_torque_nm = 1.5;  // TorqueSwitch threshold at the proximal joint
   double max_torque_nm = 2.5;        // ceiling of any torque limit (the puck's MT saturation)
+  double stiffness_nm_per_rad = 20.0;  // puck position-loop stiffness at the proximal joint
 };
 
 struct GraspSetup {
@@ -58,6 +60,9 @@ struct Scenario {
   std::string source;          // file it came from
   std::string effective_yaml;  // the document after overrides (provenance)
   objects::ObjectSpec object;
+  // The scenario's own changes to the catalogue object ("key=value", applied before --set
+  // object.KEY overrides), e.g. a ball start position; kept for provenance.
+  std::vector<std::string> object_overrides;
   std::string policy = "paper";
   core::Thresholds thresholds;
   core::PolicyParams policy_params;
@@ -68,6 +73,7 @@ struct Scenario {
   PlannerErrorModel planner_errors;  // seed is set from the trial seed
   double planner_squeeze_m = 0.0;
   SensorModelConfig sensor;  // seed is set from the trial seed
+  CompliantLayer tactile_layer;  // the pads' compliant layer (shape of the pressure profile)
   PhysicsConfig physics;
   TableConfig table;
   TaskSetup task;

@@ -5,6 +5,8 @@
 #include <array>
 #include <cstdint>
 #include <filesystem>
+#include <functional>
+#include <span>
 #include <string>
 #include <utility>
 #include <vector>
@@ -12,9 +14,14 @@
 #include <nlohmann/json.hpp>
 
 #include "fingerbench/core/events.hpp"
+#include "fingerbench/core/policy.hpp"
+#include "fingerbench/core/task_loop.hpp"
 #include "fingerbench/core/types.hpp"
 
 namespace fingerbench::sim {
+
+class Scene;
+class SimHand;
 
 enum class TrialOutcome { Completed, WeakContactStop, PressureChangeStop, Dropped, Timeout };
 const char* to_string(TrialOutcome o);  // "completed", "weak_contact_stop", ...
@@ -34,7 +41,12 @@ struct SeriesSample {
   core::MotorCounts counts{};
   core::FingerValues max_pressure_kpa{};
   std::array<double, 7> object_pose{};  // x y z (m) qw qx qy qz, world frame
-  std::string phase;                    // "close", "lift", "task", "hold"
+  // Ground truth beside the sensor: Bullet's normal force of each finger's proximal and distal
+  // link on the object, and each finger's torque limit (what readjustments raise).
+  core::FingerValues proximal_force_n{};
+  core::FingerValues distal_force_n{};
+  core::FingerValues torque_limit_nm{};
+  std::string phase;  // "close", "lift", "task", "hold"
 };
 
 struct TrialResult {
@@ -49,11 +61,34 @@ struct TrialResult {
   double sim_time_s = 0.0;
   double wall_time_s = 0.0;
   double physics_wall_s = 0.0;  // wall time spent inside Bullet's stepSimulation
+  // The framework's share, by part (not in summary.json: wall times differ between runs).
+  double tactile_wall_s = 0.0;  // the tactile model and sensor at the tactile rate
+  double planner_wall_s = 0.0;  // default set-up, nominal grasp and the plan
   std::vector<SeriesSample> series;      // filled when requested
   std::vector<core::Event> events;       // every decision event
 };
 
 nlohmann::json summary_json(const TrialResult& r);  // the summary.json document
+
+// The task phase (step 4) of a live trial, for a caller that paces it itself
+// (TrialRequest::task_driver): the grasped, lifted scene, the hand, the policy, the planned
+// trajectory and the trial's event sink. after_tick(outcome) does the trial's per-tick
+// bookkeeping and returns false once the object has dropped (physics ground truth).
+struct TaskPhase {
+  Scene& scene;
+  SimHand& hand;
+  core::Policy& policy;
+  std::span<const core::MotorCounts> trajectory;
+  core::EventSink& events;
+  core::TaskConfig config;
+  std::function<bool(const core::TaskOutcome&)> after_tick;
+};
+struct TaskPhaseResult {
+  core::TaskOutcome outcome;
+  bool dropped = false;
+};
+// The trial's own driver: a core::TaskLoop at the tactile rate, physics stepped in between.
+TaskPhaseResult run_task_phase_simulated(TaskPhase& phase);
 
 // What a sweep (or the CLI) asks for: a scenario by name (scenarios/NAME.yaml) or path, `--set`
 // overrides applied in order (keys such as "object.mass", "policy", "sensor.noise_std_kpa"), a seed.
@@ -62,6 +97,9 @@ struct TrialRequest {
   std::vector<std::pair<std::string, std::string>> overrides;
   std::uint64_t seed = 0;
   bool record_series = false;
+  // Optional: runs the task phase instead of run_task_phase_simulated (`fingerbench loop-timing`
+  // paces it in real time, benchmarks time the grasp's physics steps). Empty = the normal trial.
+  std::function<TaskPhaseResult(TaskPhase&)> task_driver;
 };
 
 // Runs one trial in a fresh world. Throws (with file, line, key) on an invalid scenario.

@@ -1,0 +1,134 @@
+// The sweep machinery's targets (issue 4, item 9), with a fake trial that burns a fixed amount of
+// CPU instead of physics:
+//   BM_SweepThroughput/jobs:J  trials per second with J worker threads (target: J=2 >= 1.8x J=1)
+//                              and db_write_share, the fraction of the sweep's wall time spent in
+//                              database writes (target <= 2 %)
+//   BM_WriteTrial/series:S     cost of committing one trial (with and without a 30 Hz series)
+//   BM_Report10k               `fingerbench report` tables over 10 000 trials (target: the whole
+//                              report, plots included, < 30 s; plots: see --with-plots below)
+// Run: bench_bench_sweep [--benchmark_filter=...]. Set FINGERBENCH_BENCH_PLOTS=1 to include the
+// matplotlib plots in BM_Report10k.
+#include <benchmark/benchmark.h>
+#include <unistd.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include "fingerbench/bench/fake_trial.hpp"
+#include "fingerbench/bench/report.hpp"
+#include "fingerbench/bench/sweep_runner.hpp"
+
+namespace fb = fingerbench::bench;
+namespace fs = std::filesystem;
+
+namespace {
+
+// ~25 ms of CPU per trial on this machine: long enough that thread start-up does not matter,
+// short enough for a quick benchmark. Real trials take seconds, so the DB share only shrinks.
+constexpr std::uint64_t kBurnIterations = 6'000'000;
+constexpr int kTrialsPerSweep = 24;
+
+fs::path scratch(const std::string& name) {
+  const auto dir = fs::temp_directory_path() / ("fingerbench-bench-" + std::to_string(getpid()));
+  fs::create_directories(dir);
+  return dir / name;
+}
+
+fs::path write_sweep(const std::string& name, int frictions, int seeds, bool series) {
+  const auto path = scratch(name + ".yaml");
+  std::ofstream out(path);
+  out << "name: " << name << "\nscenario: default\nseed: 1\nseeds: " << seeds
+      << "\nrecord_series: " << (series ? "true" : "false")
+      << "\naxes:\n  - grid:\n      policy: [paper, open-loop, squeeze, pi]\n"
+         "  - random:\n      samples: "
+      << frictions << "\n      params:\n        object.friction: {uniform: [0.2, 1.0]}\n"
+         "        object.mass: {uniform: [0.1, 0.5]}\n";
+  return path;
+}
+
+void remove_db(const fs::path& p) {
+  for (const char* suffix : {"", "-wal", "-shm"}) fs::remove(p.string() + suffix);
+}
+
+void BM_SweepThroughput(benchmark::State& state) {
+  const int jobs = static_cast<int>(state.range(0));
+  const auto sweep = write_sweep("throughput", kTrialsPerSweep / 8, 2, false);
+  const fb::TrialFunction trial = [](const fingerbench::sim::TrialRequest& r) {
+    return fb::fake_trial(r, {.burn_iterations = kBurnIterations});
+  };
+  double wall = 0.0, db = 0.0;
+  std::size_t trials = 0;
+  for (auto _ : state) {
+    fb::SweepJob job;
+    job.sweep_file = sweep;
+    job.out = scratch("throughput-" + std::to_string(jobs) + ".sqlite");
+    remove_db(job.out);
+    job.run.jobs = jobs;
+    const auto result = fb::execute_sweep(job, trial, {});
+    wall += result.stats.wall_s;
+    db += result.stats.db_write_s;
+    trials += result.stats.ran;
+    state.SetIterationTime(result.stats.wall_s);
+    remove_db(job.out);
+  }
+  state.SetItemsProcessed(static_cast<std::int64_t>(trials));
+  state.counters["trials_per_s"] = static_cast<double>(trials) / wall;
+  state.counters["db_write_share_pct"] = 100.0 * db / wall;
+}
+BENCHMARK(BM_SweepThroughput)->ArgName("jobs")->Arg(1)->Arg(2)->UseManualTime()->Unit(
+    benchmark::kMillisecond)->MinTime(2.0);
+
+void BM_WriteTrial(benchmark::State& state) {
+  const bool series = state.range(0) != 0;
+  const auto sweep = write_sweep("write", 64, 4, series);
+  const auto loaded = fb::load_sweep(sweep, {}, {});
+  const auto db = scratch("write.sqlite");
+  remove_db(db);
+  auto store = fb::ResultsStore::create(db, fb::identity_of(loaded.plan));
+  const auto experiment = store.begin_experiment({});
+  std::vector<fb::TrialRecord> records;
+  for (const auto& t : loaded.plan.trials) records.push_back({&t, fb::fake_trial(t.request)});
+  std::size_t next = 0;
+  for (auto _ : state) {
+    if (next == records.size()) {  // start over in a fresh table
+      state.PauseTiming();
+      store.database().exec(
+          "DELETE FROM trial_events; DELETE FROM trial_series; DELETE FROM trial_params; "
+          "DELETE FROM trials;");
+      next = 0;
+      state.ResumeTiming();
+    }
+    store.write_trials(experiment, std::span(&records[next++], 1));  // one commit per trial
+  }
+  state.SetItemsProcessed(state.iterations());
+  remove_db(db);
+}
+BENCHMARK(BM_WriteTrial)->ArgName("series")->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
+
+void BM_Report10k(benchmark::State& state) {
+  const auto sweep = write_sweep("report10k", 250, 10, false);  // 4 x 250 x 10 = 10 000 trials
+  const auto db = scratch("report10k.sqlite");
+  remove_db(db);
+  fb::SweepJob job;
+  job.sweep_file = sweep;
+  job.out = db;
+  job.run.jobs = 2;
+  fb::execute_sweep(job, [](const auto& r) { return fb::fake_trial(r); }, {});
+  const char* with_plots = std::getenv("FINGERBENCH_BENCH_PLOTS");
+  for (auto _ : state) {
+    fb::ReportOptions options;
+    options.plots = with_plots != nullptr && std::string(with_plots) == "1";
+    const auto data = fb::write_report(db, scratch("report10k-out"), options);
+    benchmark::DoNotOptimize(data.stored_trials);
+    if (!options.plot_warning.empty()) state.SkipWithError(options.plot_warning.c_str());
+  }
+  state.counters["trials"] = 10000;
+  remove_db(db);
+}
+BENCHMARK(BM_Report10k)->Unit(benchmark::kMillisecond)->Iterations(3);
+
+}  // namespace
+
+BENCHMARK_MAIN();

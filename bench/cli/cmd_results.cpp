@@ -1,0 +1,69 @@
+// fingerbench merge / export / report: the results databases that sweeps write.
+#include <filesystem>
+#include <iostream>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "args.hpp"
+#include "commands.hpp"
+#include "fingerbench/bench/export_csv.hpp"
+#include "fingerbench/bench/merge.hpp"
+#include "fingerbench/bench/report.hpp"
+
+namespace fingerbench::cli {
+
+int run_merge(int argc, char** argv) {
+  // ArgParser has no variadic positionals: OUT IN... are read here, --help through it.
+  ArgParser p("fingerbench merge", "Combine the shard databases of one sweep into a new database.");
+  p.positional("OUT", "merged database to create (must not exist)");
+  p.positional("IN...", "shard databases (`fingerbench sweep --shard K/N` outputs)");
+  p.epilog("Refuses databases of different sweeps (plan hash) and trials that disagree.\n");
+  std::vector<std::filesystem::path> paths;
+  for (int i = 1; i < argc; ++i) {
+    const std::string_view a(argv[i]);
+    if (a == "--help" || a == "-h") throw HelpRequested{p.usage()};
+    if (a.starts_with("-")) throw UsageError("fingerbench merge: unknown option '" + std::string(a) + "'");
+    paths.emplace_back(a);
+  }
+  if (paths.size() < 2) throw UsageError("fingerbench merge: expected OUT IN... (see --help)");
+  const std::vector<std::filesystem::path> inputs(paths.begin() + 1, paths.end());
+  const auto stats = bench::merge_databases(paths.front(), inputs);
+  std::cout << paths.front().string() << ": " << stats.trials << " of " << stats.plan_trials
+            << " trials from " << stats.inputs << " databases";
+  if (stats.duplicates > 0) std::cout << " (" << stats.duplicates << " duplicates kept once)";
+  std::cout << "\n";
+  return 0;
+}
+
+int run_export(int argc, char** argv) {
+  ArgParser p("fingerbench export", "Export a results database as one flat CSV row per trial.");
+  p.positional("DB", "results database");
+  p.option("--csv", "FILE", "CSV file to write", Required::Yes);
+  p.epilog("Columns: the trials table, derived totals, and param.KEY for every override key\n"
+           "(schema in results/README.md). pandas: pd.read_csv(FILE); R: read.csv(FILE).\n");
+  const Args args = p.parse(argc, argv);
+  const auto rows = bench::export_csv(args.get("DB"), args.get("--csv"));
+  std::cout << args.get("--csv") << ": " << rows << " trials\n";
+  return 0;
+}
+
+int run_report(int argc, char** argv) {
+  ArgParser p("fingerbench report", "Write report.md and report.html (tables and plots) of a DB.");
+  p.positional("DB", "results database");
+  p.option("--out", "DIR", "output folder", Required::Yes);
+  p.flag("--no-plots", "tables only (skip results/report/plots.py)");
+  p.option("--python", "PATH", "Python with matplotlib for the plots", "/usr/bin/python3");
+  const Args args = p.parse(argc, argv);
+  bench::ReportOptions options;
+  options.plots = !args.flag("--no-plots");
+  options.python = args.get("--python");
+  const auto data = bench::write_report(args.get("DB"), args.get("--out"), options);
+  if (!options.plot_warning.empty()) std::cerr << "report: warning: " << options.plot_warning << "\n";
+  std::cout << args.get("--out") << "/report.md, report.html: " << data.stored_trials
+            << " trials, " << data.by_policy.size() << " policies, "
+            << data.by_policy_object_friction.size() << " policy x object x friction groups\n";
+  return 0;
+}
+
+}  // namespace fingerbench::cli

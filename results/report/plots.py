@@ -1,0 +1,326 @@
+#!/usr/bin/python3
+"""Plots of a fingerbench results database (schema: results/README.md) or of its CSV export.
+
+    /usr/bin/python3 results/report/plots.py results/NAME.sqlite --out DIR [--manifest DIR/plots.json]
+    /usr/bin/python3 results/report/plots.py results/NAME.csv --out DIR
+
+Writes PNGs into DIR and, with --manifest, a JSON list of {file, title, caption} that
+`fingerbench report` embeds:
+  success_vs_friction.png  success rate (95 % Wilson interval) against friction, one line per policy
+  slip_by_policy.png       distribution of slip per policy (box plot, points beyond the whiskers)
+  heatmap_A__B.png         success rate over every pair of swept axes (up to 6 pairs)
+  figure6.png              per-finger maximum pressure against time of chosen trials, with the
+                           policy's readjust/stop events (only when the sweep recorded series)
+Reads only the database (or CSV); needs matplotlib and numpy (Debian's python3-matplotlib).
+"""
+import argparse
+import csv
+import itertools
+import json
+import math
+import os
+import sqlite3
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402  (after the backend choice)
+import numpy as np  # noqa: E402
+
+Z95 = 1.959963984540054
+MAX_HEATMAPS = 6
+MAX_FIGURE6_TRIALS = 4
+MAX_LEVELS = 12  # numeric axes with more distinct values (random axes) are binned
+BINS = 10
+STOP_OUTCOMES = ("weak_contact_stop", "pressure_change_stop")
+
+
+def wilson(successes, n, z=Z95):
+    """95 % Wilson score interval (estimate, low, high); (nan, 0, 1) when n == 0."""
+    if n == 0:
+        return float("nan"), 0.0, 1.0
+    p = successes / n
+    denom = 1.0 + z * z / n
+    centre = (p + z * z / (2 * n)) / denom
+    half = z / denom * math.sqrt(p * (1 - p) / n + z * z / (4 * n * n))
+    return p, max(0.0, centre - half), min(1.0, centre + half)
+
+
+def as_number(text):
+    try:
+        return float(text)
+    except (TypeError, ValueError):
+        return None
+
+
+def binning(values):
+    """A function mapping each value to its level: itself, or for a numeric axis with more than
+    MAX_LEVELS distinct values (a random axis), the centre of one of BINS equal-width bins."""
+    distinct = set(values)
+    numbers = [as_number(v) for v in distinct]
+    if len(distinct) <= MAX_LEVELS or any(x is None for x in numbers):
+        return lambda v: v
+    lo, hi = min(numbers), max(numbers)
+    width = (hi - lo) / BINS or 1.0
+
+    def level(v):
+        k = min(BINS - 1, int((as_number(v) - lo) / width))
+        return "%.3g" % (lo + (k + 0.5) * width)
+    return level
+
+
+def sort_values(values):
+    """Numbers numerically, then text."""
+    return sorted(values, key=lambda v: (as_number(v) is None, as_number(v) or 0.0, str(v)))
+
+
+class Trials:
+    """One record per trial: policy, object, outcome, metrics and the overrides in force."""
+
+    def __init__(self):
+        self.rows = []  # dicts
+        self.swept = []  # swept keys, in axis order
+        self.series = {}  # trial_index -> list of (time, p1, p2, p3)
+        self.events = {}  # trial_index -> list of (time, finger, action, reason)
+
+    def friction(self, row):
+        return row["params"].get("object.friction", row.get("friction_in_force", ""))
+
+
+def load_database(path):
+    t = Trials()
+    db = sqlite3.connect("file:%s?mode=ro" % path, uri=True)
+    params = {}
+    for index, key, value in db.execute("SELECT trial_index, key, value FROM trial_params"):
+        params.setdefault(index, {})[key] = value
+    query = (
+        "SELECT trial_index, policy, object, outcome, slip_mm, goal_error_mm,"
+        " max(max_pressure_kpa_f1, max_pressure_kpa_f2, max_pressure_kpa_f3),"
+        " readjustments_f1 + readjustments_f2 + readjustments_f3, seed, params_json"
+        " FROM trials ORDER BY trial_index")
+    for r in db.execute(query):
+        row = {"trial_index": r[0], "policy": r[1], "object": r[2], "outcome": r[3],
+               "slip_mm": r[4], "goal_error_mm": r[5], "peak_pressure_kpa": r[6],
+               "readjustments": r[7], "seed": r[8], "params": params.get(r[0], {})}
+        try:
+            obj = json.loads(r[9]).get("object")
+            if isinstance(obj, dict) and "friction" in obj:
+                row["friction_in_force"] = repr(float(obj["friction"]))
+        except (ValueError, TypeError):
+            pass
+        t.rows.append(row)
+    t.swept = [k for (k,) in db.execute("SELECT key FROM swept_keys ORDER BY position")]
+    for r in db.execute("SELECT trial_index, time_s, max_pressure_kpa_f1, max_pressure_kpa_f2,"
+                        " max_pressure_kpa_f3 FROM trial_series ORDER BY trial_index, sample"):
+        t.series.setdefault(r[0], []).append(r[1:])
+    for r in db.execute("SELECT trial_index, time_s, finger, action, reason FROM trial_events"
+                        " WHERE action IN ('readjust', 'stop', 'rebaseline')"
+                        " ORDER BY trial_index, event"):
+        t.events.setdefault(r[0], []).append(r[1:])
+    db.close()
+    return t
+
+
+def load_csv(path):
+    t = Trials()
+    with open(path, newline="") as f:
+        for r in csv.DictReader(f):
+            params = {k[len("param."):]: v for k, v in r.items() if k.startswith("param.") and v}
+            t.rows.append({"trial_index": int(r["trial_index"]), "policy": r["policy"],
+                           "object": r["object"], "outcome": r["outcome"],
+                           "slip_mm": as_number(r["slip_mm"]),
+                           "goal_error_mm": as_number(r["goal_error_mm"]),
+                           "peak_pressure_kpa": as_number(r["peak_pressure_kpa"]),
+                           "readjustments": as_number(r["readjustments_total"]),
+                           "seed": r["seed"], "params": params})
+    keys = sorted({k for row in t.rows for k in row["params"]})
+    t.swept = [k for k in keys if len({row["params"].get(k) for row in t.rows}) > 1]
+    return t
+
+
+class Output:
+    def __init__(self, directory):
+        self.directory = directory
+        self.plots = []
+
+    def save(self, fig, name, title, caption):
+        path = os.path.join(self.directory, name)
+        temp = path + ".tmp.png"
+        fig.savefig(temp, dpi=110, bbox_inches="tight")
+        plt.close(fig)
+        os.replace(temp, path)
+        self.plots.append({"file": name, "title": title, "caption": caption})
+
+
+def ordered(values):
+    seen = []
+    for v in values:
+        if v not in seen:
+            seen.append(v)
+    return seen
+
+
+def plot_success_vs_friction(t, out):
+    by = {}
+    level = binning([t.friction(row) for row in t.rows])
+    for row in t.rows:
+        mu = as_number(level(t.friction(row)))
+        if mu is not None:
+            by.setdefault(row["policy"], {}).setdefault(mu, []).append(row["outcome"] == "completed")
+    if not by or all(len(v) < 2 for v in by.values()):
+        return
+    fig, ax = plt.subplots(figsize=(7, 4.5))
+    policies = [p for p in ordered(r["policy"] for r in t.rows) if p in by]
+    all_x = [x for p in policies for x in by[p]]
+    dodge = 0.012 * ((max(all_x) - min(all_x)) or 1.0)  # keeps coinciding points apart
+    for k, policy in enumerate(policies):
+        xs = sorted(by[policy])
+        shift = (k - (len(policies) - 1) / 2.0) * dodge
+        stats = [wilson(sum(by[policy][x]), len(by[policy][x])) for x in xs]
+        est = np.array([s[0] for s in stats])
+        # Clipped at 0: at 0 % and 100 % the bound equals the estimate up to rounding.
+        low = np.maximum(0.0, est - np.array([s[1] for s in stats]))
+        high = np.maximum(0.0, np.array([s[2] for s in stats]) - est)
+        ax.errorbar([x + shift for x in xs], est, yerr=[low, high], marker="o", capsize=3,
+                    label=policy)
+    ax.set_xlabel("object friction coefficient")
+    ax.set_ylabel("success rate")
+    ax.set_ylim(-0.02, 1.02)
+    ax.grid(alpha=0.3)
+    ax.legend(title="policy")
+    out.save(fig, "success_vs_friction.png", "Success against friction",
+             "Fraction of trials completed per policy and friction coefficient (binned when "
+             "drawn at random), pooled over the other axes; bars are 95 % Wilson intervals "
+             "(policies slightly offset in x).")
+
+
+def plot_slip(t, out):
+    policies = ordered(r["policy"] for r in t.rows)
+    data = [[r["slip_mm"] for r in t.rows if r["policy"] == p and r["slip_mm"] is not None]
+            for p in policies]
+    if not any(data):
+        return
+    fig, ax = plt.subplots(figsize=(max(5, 1.2 * len(policies) + 2), 4.5))
+    ax.boxplot(data, labels=policies, showfliers=True)
+    values = [v for d in data for v in d if v > 0]
+    if values and max(values) / max(min(values), 1e-9) > 1e3:
+        ax.set_yscale("log")
+    ax.set_ylabel("slip (mm)")
+    ax.grid(alpha=0.3, axis="y")
+    out.save(fig, "slip_by_policy.png", "Slip distributions",
+             "Object slip relative to the fingertips over the task, per policy (box: quartiles, "
+             "line: median, whiskers: 1.5 IQR).")
+
+
+def value_of(t, row, key):
+    if key == "policy":
+        return row["params"].get("policy", row["policy"])
+    if key == "object":
+        return row["params"].get("object", row["object"])
+    if key == "seed":
+        return str(row["seed"])
+    return row["params"].get(key)
+
+
+def plot_heatmaps(t, out):
+    keys = [k for k in t.swept if k != "seed"
+            and len({value_of(t, r, k) for r in t.rows}) > 1]
+    for a, b in list(itertools.combinations(keys, 2))[:MAX_HEATMAPS]:
+        level_a = binning([value_of(t, r, a) for r in t.rows])
+        level_b = binning([value_of(t, r, b) for r in t.rows])
+        xs = sort_values({level_a(value_of(t, r, a)) for r in t.rows})
+        ys = sort_values({level_b(value_of(t, r, b)) for r in t.rows})
+        ok = np.zeros((len(ys), len(xs)))
+        n = np.zeros((len(ys), len(xs)))
+        xi = {v: i for i, v in enumerate(xs)}
+        yi = {v: i for i, v in enumerate(ys)}
+        for r in t.rows:
+            i, j = yi[level_b(value_of(t, r, b))], xi[level_a(value_of(t, r, a))]
+            n[i, j] += 1
+            ok[i, j] += r["outcome"] == "completed"
+        rate = np.where(n > 0, ok / np.maximum(n, 1), np.nan)
+        fig, ax = plt.subplots(figsize=(min(12, 2 + 0.7 * len(xs)), min(10, 1.5 + 0.5 * len(ys))))
+        im = ax.imshow(rate, origin="lower", aspect="auto", vmin=0, vmax=1, cmap="viridis")
+        ax.set_xticks(range(len(xs)), [str(x) for x in xs], rotation=45 if len(xs) > 6 else 0)
+        ax.set_yticks(range(len(ys)), [str(y) for y in ys])
+        ax.set_xlabel(a)
+        ax.set_ylabel(b)
+        if len(xs) * len(ys) <= 150:
+            for i in range(len(ys)):
+                for j in range(len(xs)):
+                    if n[i, j] > 0:
+                        ax.text(j, i, "%.0f%%\nn=%d" % (100 * rate[i, j], n[i, j]), ha="center",
+                                va="center", fontsize=7,
+                                color="white" if rate[i, j] < 0.6 else "black")
+        fig.colorbar(im, ax=ax, label="success rate")
+        name = "heatmap_%s__%s.png" % (a.replace(".", "_"), b.replace(".", "_"))
+        out.save(fig, name, "Success over %s and %s" % (a, b),
+                 "Success rate per cell, pooled over the other axes and seeds; a random axis is "
+                 "shown in %d equal-width bins (labels: bin centres)." % BINS)
+
+
+def plot_figure6(t, out, chosen):
+    if not t.series:
+        return
+    if chosen:
+        indices = [i for i in chosen if i in t.series]
+    else:  # the first recorded trial of each policy
+        first = {}
+        for r in t.rows:
+            if r["trial_index"] in t.series:
+                first.setdefault(r["policy"], r["trial_index"])
+        indices = list(first.values())
+    indices = indices[:MAX_FIGURE6_TRIALS]
+    if not indices:
+        return
+    rows = {r["trial_index"]: r for r in t.rows}
+    fig, axes = plt.subplots(len(indices), 1, figsize=(8, 2.6 * len(indices)), sharex=True,
+                             squeeze=False)
+    for ax, index in zip(axes[:, 0], indices):
+        s = np.array(t.series[index], dtype=float)
+        for f in range(3):
+            ax.plot(s[:, 0], s[:, 1 + f], label="F%d" % (f + 1))
+        for time, finger, action, reason in t.events.get(index, []):
+            style = {"stop": ("red", "-"), "rebaseline": ("purple", "--")}.get(action,
+                                                                              ("grey", ":"))
+            ax.axvline(time, color=style[0], linestyle=style[1], linewidth=0.8)
+        r = rows[index]
+        ax.set_title("trial %d: %s, %s, %s" % (index, r["policy"], r["object"], r["outcome"]),
+                     fontsize=9)
+        ax.set_ylabel("max pressure (kPa)")
+        ax.grid(alpha=0.3)
+    axes[0, 0].legend(loc="upper right", fontsize=8)
+    axes[-1, 0].set_xlabel("time (s)")
+    out.save(fig, "figure6.png", "Pressure and decisions of chosen trials (Figure 6 style)",
+             "Maximum pressure per finger; dotted grey: readjustments, red: stops, dashed purple: "
+             "re-baselining.")
+
+
+def main(argv):
+    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    parser.add_argument("input", help="results database (.sqlite) or CSV export (.csv)")
+    parser.add_argument("--out", required=True, help="directory for the PNG files")
+    parser.add_argument("--manifest", help="write the list of plots as JSON here")
+    parser.add_argument("--figure6-trials", default="",
+                        help="comma-separated trial indices for figure6.png")
+    args = parser.parse_args(argv)
+    os.makedirs(args.out, exist_ok=True)
+    t = load_csv(args.input) if args.input.endswith(".csv") else load_database(args.input)
+    chosen = [int(i) for i in args.figure6_trials.split(",") if i.strip()]
+    out = Output(args.out)
+    if t.rows:
+        plot_success_vs_friction(t, out)
+        plot_slip(t, out)
+        plot_heatmaps(t, out)
+        plot_figure6(t, out, chosen)
+    if args.manifest:
+        temp = args.manifest + ".tmp"
+        with open(temp, "w") as f:
+            json.dump(out.plots, f, indent=1)
+        os.replace(temp, args.manifest)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv[1:]))
