@@ -14,6 +14,7 @@ constexpr std::array kCatalogue{
     PolicyInfo{"paper", "the finger readjustment algorithm (paper section 4)"},
     PolicyInfo{"paper-no-change", "paper without the pressure-change stop (ablation)"},
     PolicyInfo{"paper-no-safety", "paper without the weak-contact stop (ablation)"},
+    PolicyInfo{"paper-no-stops", "paper that never stops (counterfactual continuations)"},
     PolicyInfo{"squeeze", "a high constant torque limit from the start, then open-loop"},
     PolicyInfo{"pi", "PI regulator keeping each finger mid-band between its thresholds"},
     PolicyInfo{"rebaseline",
@@ -32,6 +33,9 @@ std::unique_ptr<Policy> make_policy(std::string_view name, const Thresholds& thr
     return std::make_unique<PaperPolicy>(thresholds, PaperOptions{.change_stop = false});
   if (name == "paper-no-safety")
     return std::make_unique<PaperPolicy>(thresholds, PaperOptions{.safety_stop = false});
+  if (name == "paper-no-stops")
+    return std::make_unique<PaperPolicy>(thresholds,
+                                         PaperOptions{.change_stop = false, .safety_stop = false});
   if (name == "squeeze") return std::make_unique<SqueezePolicy>(params);
   if (name == "pi") return std::make_unique<PiPolicy>(thresholds, params);
   if (name == "rebaseline") return std::make_unique<RebaselinePolicy>(thresholds, params);
