@@ -13,3 +13,8 @@ foreach(module core io objects sim hw bench)
                          PROPERTIES LABELS ${module} DISCOVERY_TIMEOUT 60)
   endif()
 endforeach()
+
+# The kernel-CAN test (boots a kernel under qemu where the host has no CAN); label kernel-can.
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/qemu/CMakeLists.txt)
+  add_subdirectory(qemu)
+endif()

@@ -43,7 +43,8 @@ fs::path write_sweep(const std::string& name, int frictions, int seeds, bool ser
       << "\nrecord_series: " << (series ? "true" : "false")
       << "\naxes:\n  - grid:\n      policy: [paper, open-loop, squeeze, pi]\n"
          "  - random:\n      samples: "
-      << frictions << "\n      params:\n        object.friction: {uniform: [0.2, 1.0]}\n"
+      << frictions
+      << "\n      params:\n        object.friction: {uniform: [0.2, 1.0]}\n"
          "        object.mass: {uniform: [0.1, 0.5]}\n";
   return path;
 }
@@ -77,8 +78,13 @@ void BM_SweepThroughput(benchmark::State& state) {
   state.counters["trials_per_s"] = static_cast<double>(trials) / wall;
   state.counters["db_write_share_pct"] = 100.0 * db / wall;
 }
-BENCHMARK(BM_SweepThroughput)->ArgName("jobs")->Arg(1)->Arg(2)->UseManualTime()->Unit(
-    benchmark::kMillisecond)->MinTime(2.0);
+BENCHMARK(BM_SweepThroughput)
+    ->ArgName("jobs")
+    ->Arg(1)
+    ->Arg(2)
+    ->UseManualTime()
+    ->Unit(benchmark::kMillisecond)
+    ->MinTime(2.0);
 
 void BM_WriteTrial(benchmark::State& state) {
   const bool series = state.range(0) != 0;

@@ -2,11 +2,18 @@
 // of the scenario is set up in simulated time (close, lift, plan); its task phase then runs on
 // hw::run_periodic's absolute deadlines (CLOCK_MONOTONIC, TIMER_ABSTIME): each period the
 // physics (and with it the 30 Hz tactile model) is stepped to the period's time, then read ->
-// decide (core::TaskLoop::tick, the policy) -> command, as on the hand. With --backend hw the
-// command is `fingerbench hw loop-timing` (one implementation of the hardware loop).
+// decide (core::TaskLoop::tick, the policy) -> command, as on the hand. Trials are repeated
+// (seed, seed + 1, ...) until --seconds of loop time are covered, so that p99.9 has enough
+// cycles. With --backend hw the command is `fingerbench hw loop-timing` (one implementation of
+// the hardware loop).
+#include <pthread.h>
+#include <sched.h>
+
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <map>
 #include <optional>
 #include <string>
 #include <utility>
@@ -133,59 +140,99 @@ class SimLoopTask final : public hw::PhasedTask {
   bool dropped_ = false;
 };
 
-struct SimLoopReport {
-  hw::LoopStats stats;  // read_s excludes the physics step (reported apart)
-  std::vector<double> physics_s;
-  hw::RtSetup realtime;
-  core::TaskOutcome task;
-  bool task_ended = false;
-  bool dropped = false;
-  double sim_task_s = 0.0;  // simulated time the loop covered
+// SCHED_FIFO only while a loop runs: the trials' set-up between loops is ordinary CPU work
+// and must not run at real-time priority on a shared machine.
+class RealtimeScope {
+ public:
+  explicit RealtimeScope(const hw::RtConfig& config) {
+    pthread_getschedparam(pthread_self(), &policy_, &param_);
+    setup_ = hw::apply_realtime(config);
+  }
+  ~RealtimeScope() {
+    if (setup_.fifo) pthread_setschedparam(pthread_self(), policy_, &param_);
+  }
+  RealtimeScope(const RealtimeScope&) = delete;
+  RealtimeScope& operator=(const RealtimeScope&) = delete;
+  const hw::RtSetup& setup() const { return setup_; }
+
+ private:
+  int policy_ = SCHED_OTHER;
+  sched_param param_{};
+  hw::RtSetup setup_;
 };
 
-// The percentile rows of the table, in seconds.
+// One trial's real-time loop: read_s excludes the physics step, which is kept apart.
+struct LoopSegment {
+  hw::LoopStats stats;
+  std::vector<double> physics_s;
+};
+
+// Trials of the scenario (seed, seed + 1, ...) until the requested number of cycles is covered.
+struct SimLoopReport {
+  std::vector<LoopSegment> segments;
+  hw::RtSetup realtime;
+  double rate_hz = 0.0;
+  std::uint64_t cycles = 0, deadline_misses = 0, skipped_periods = 0;
+  double sim_task_s = 0.0;             // simulated time the loops covered
+  std::map<std::string, int> endings;  // how each trial's task ended
+};
+
+// The percentile rows of the table, in seconds; jitter only between cycles of one trial.
 std::vector<std::pair<std::string, hw::Percentiles>> timing_rows(const SimLoopReport& r) {
-  const hw::LoopStats& s = r.stats;
-  std::vector<double> jitter, wake, read, decide, command, compute, cycle, slack;
-  for (std::size_t i = 0; i < s.cycles.size(); ++i) {
-    const hw::CycleTiming& c = s.cycles[i];
-    if (i > 0) jitter.push_back(std::fabs(c.wake_s - s.cycles[i - 1].wake_s - s.period_s));
-    wake.push_back(c.wake_s - c.deadline_s);
-    read.push_back(c.read_s);
-    decide.push_back(c.decide_s);
-    command.push_back(c.command_s);
-    compute.push_back(c.read_s + c.decide_s + c.command_s);
-    cycle.push_back(c.read_s + c.decide_s + c.command_s +
-                    (i < r.physics_s.size() ? r.physics_s[i] : 0.0));
-    slack.push_back(c.slack_s);
+  std::vector<double> jitter, wake, physics, read, decide, command, compute, cycle, slack;
+  for (const LoopSegment& segment : r.segments) {
+    const hw::LoopStats& s = segment.stats;
+    for (std::size_t i = 0; i < s.cycles.size(); ++i) {
+      const hw::CycleTiming& c = s.cycles[i];
+      const double plant = i < segment.physics_s.size() ? segment.physics_s[i] : 0.0;
+      if (i > 0) jitter.push_back(std::fabs(c.wake_s - s.cycles[i - 1].wake_s - s.period_s));
+      wake.push_back(c.wake_s - c.deadline_s);
+      physics.push_back(plant);
+      read.push_back(c.read_s);
+      decide.push_back(c.decide_s);
+      command.push_back(c.command_s);
+      compute.push_back(c.read_s + c.decide_s + c.command_s);
+      cycle.push_back(plant + c.read_s + c.decide_s + c.command_s);
+      slack.push_back(c.slack_s);
+    }
   }
   return {{"period_jitter", hw::percentiles(jitter)}, {"wake_latency", hw::percentiles(wake)},
-          {"physics", hw::percentiles(r.physics_s)},  {"read", hw::percentiles(read)},
+          {"physics", hw::percentiles(physics)},      {"read", hw::percentiles(read)},
           {"decide", hw::percentiles(decide)},        {"command", hw::percentiles(command)},
           {"compute", hw::percentiles(compute)},      {"cycle", hw::percentiles(cycle)},
           {"slack", hw::percentiles(slack)}};
 }
 
-std::string outcome_text(const SimLoopReport& r) {
-  if (r.dropped) return "dropped";
-  if (!r.task_ended) return "running (stopped by --seconds or Ctrl-C)";
-  std::string text = core::to_string(r.task.end);
-  if (r.task.finger != 0) text += " (F" + std::to_string(r.task.finger) + ")";
+std::string ending(const core::TaskOutcome& task, bool finished, bool dropped) {
+  if (dropped) return "dropped";
+  if (!finished) return "running";  // stopped by --seconds or Ctrl-C
+  std::string text = core::to_string(task.end);
+  if (task.finger != 0) text += " F" + std::to_string(task.finger);
+  return text;
+}
+
+std::string endings_text(const SimLoopReport& r) {
+  std::string text;
+  for (const auto& [name, count] : r.endings)
+    text += (text.empty() ? "" : ", ") + name + " x" + std::to_string(count);
   return text;
 }
 
 void print_text(const std::string& scenario, const SimLoopReport& r) {
-  std::printf("loop-timing --backend sim, scenario %s: %zu cycles at %.1f Hz, %.2f s simulated\n",
-              scenario.c_str(), r.stats.cycles.size(), 1.0 / r.stats.period_s, r.sim_task_s);
+  std::printf(
+      "loop-timing --backend sim, scenario %s: %llu cycles at %.1f Hz in %zu trial(s), "
+      "%.2f s simulated\n",
+      scenario.c_str(), static_cast<unsigned long long>(r.cycles), r.rate_hz, r.segments.size(),
+      r.sim_task_s);
   std::printf("realtime: %s; %s\n", r.realtime.fifo_note.c_str(), r.realtime.lock_note.c_str());
   std::printf("%-14s %10s %10s %10s %10s %8s\n", "us", "p50", "p99", "p99.9", "max", "n");
   for (const auto& [name, p] : timing_rows(r)) {
     std::printf("%-14s %10.1f %10.1f %10.1f %10.1f %8zu\n", name.c_str(), p.p50 * 1e6, p.p99 * 1e6,
                 p.p999 * 1e6, p.max * 1e6, p.count);
   }
-  std::printf("deadline misses %llu (%llu periods skipped); task outcome: %s\n",
-              static_cast<unsigned long long>(r.stats.deadline_misses),
-              static_cast<unsigned long long>(r.stats.skipped_periods), outcome_text(r).c_str());
+  std::printf("deadline misses %llu (%llu periods skipped); tasks: %s\n",
+              static_cast<unsigned long long>(r.deadline_misses),
+              static_cast<unsigned long long>(r.skipped_periods), endings_text(r).c_str());
   std::printf(
       "physics = stepping the scene to the period's time (Bullet, contact sweep and the\n"
       "tactile model's frame); compute = read + decide + command; cycle = physics +\n"
@@ -204,13 +251,14 @@ void print_json(const std::string& scenario, const SimLoopReport& r) {
   const nlohmann::json j = {
       {"backend", "sim"},
       {"scenario", scenario},
-      {"rate_hz", 1.0 / r.stats.period_s},
-      {"cycles", r.stats.cycles.size()},
+      {"rate_hz", r.rate_hz},
+      {"cycles", r.cycles},
+      {"trials", r.segments.size()},
       {"sim_time_s", r.sim_task_s},
-      {"deadline_misses", r.stats.deadline_misses},
-      {"skipped_periods", r.stats.skipped_periods},
+      {"deadline_misses", r.deadline_misses},
+      {"skipped_periods", r.skipped_periods},
       {"realtime", {{"fifo", r.realtime.fifo}, {"memory_locked", r.realtime.memory_locked}}},
-      {"outcome", outcome_text(r)},
+      {"tasks", r.endings},
       {"timing", rows}};
   std::printf("%s\n", j.dump(2).c_str());
 }
@@ -228,14 +276,20 @@ int loop_timing_sim(const Args& args) {
   }
   if (const auto rate = args.find("--rate"))
     request.overrides.emplace_back("task.tactile_rate_hz", *rate);
-  request.seed = static_cast<std::uint64_t>(args.integer("--seed"));
+  const auto first_seed = static_cast<std::uint64_t>(args.integer("--seed"));
 
   hw::RtConfig rt;
   rt.realtime = !args.flag("--no-rt");
   SimLoopReport report;
+  std::uint64_t wanted_cycles = 0;
+  hw::StopSignalGuard guard;
   request.task_driver = [&](sim::TaskPhase& phase) {
-    rt.rate_hz = phase.config.tactile_rate_hz;
-    rt.max_cycles = static_cast<std::uint64_t>(std::ceil(seconds * rt.rate_hz));
+    if (report.segments.empty()) {
+      report.rate_hz = phase.config.tactile_rate_hz;
+      wanted_cycles = static_cast<std::uint64_t>(std::ceil(seconds * report.rate_hz));
+      rt.rate_hz = report.rate_hz;
+    }
+    rt.max_cycles = wanted_cycles - report.cycles;
     rt.reserve_cycles = static_cast<std::size_t>(rt.max_cycles);
     PhasedSimHand hand(phase.hand);
     core::TaskLoop loop(hand, phase.policy, phase.trajectory, phase.events, phase.config);
@@ -243,19 +297,29 @@ int loop_timing_sim(const Args& args) {
     loop.start(sim_start_s);
     hw::RealClock clock;
     SimLoopTask task(phase, hand, loop, clock, 1.0 / rt.rate_hz, rt.reserve_cycles);
-    report.realtime = hw::apply_realtime(rt);
-    hw::StopSignalGuard guard;
-    report.stats = hw::run_periodic(task, clock, rt, &guard.flag());
-    report.physics_s = task.physics_s();
-    for (std::size_t i = 0; i < report.stats.cycles.size() && i < report.physics_s.size(); ++i)
-      report.stats.cycles[i].read_s -= report.physics_s[i];
-    report.task = loop.outcome();
-    report.task_ended = loop.finished();
-    report.dropped = task.dropped();
-    report.sim_task_s = phase.scene.time_s() - sim_start_s;
+    LoopSegment segment;
+    {
+      const RealtimeScope realtime(rt);
+      if (report.segments.empty()) report.realtime = realtime.setup();
+      segment.stats = hw::run_periodic(task, clock, rt, &guard.flag());
+    }
+    segment.physics_s = task.physics_s();
+    for (std::size_t i = 0; i < segment.stats.cycles.size() && i < segment.physics_s.size(); ++i)
+      segment.stats.cycles[i].read_s -= segment.physics_s[i];
+    report.cycles += segment.stats.cycles.size();
+    report.deadline_misses += segment.stats.deadline_misses;
+    report.skipped_periods += segment.stats.skipped_periods;
+    report.sim_task_s += phase.scene.time_s() - sim_start_s;
+    ++report.endings[ending(loop.outcome(), loop.finished(), task.dropped())];
+    report.segments.push_back(std::move(segment));
     return sim::TaskPhaseResult{loop.outcome(), task.dropped()};
   };
-  sim::run_trial(request);
+  // The set-up of each trial (close, lift, plan) runs in simulated time between the loops.
+  for (std::uint64_t k = 0;
+       report.segments.empty() || (report.cycles < wanted_cycles && !guard.stop_requested()); ++k) {
+    request.seed = first_seed + k;
+    sim::run_trial(request);
+  }
   if (args.flag("--json"))
     print_json(request.scenario, report);
   else
@@ -296,8 +360,8 @@ int run_loop_timing(int argc, char** argv) {
            std::string("sim"));
   p.option("--scenario", "NAME", "sim: scenario name or YAML file", std::string("paper-cylinder"));
   p.repeated("--set", "KEY=VALUE", "sim: override a scenario value");
-  p.option("--seed", "N", "sim: trial seed", std::string("0"));
-  p.option("--seconds", "S", "how long to run the loop (sim: or until the task ends)",
+  p.option("--seed", "N", "sim: seed of the first trial", std::string("0"));
+  p.option("--seconds", "S", "loop time to cover (sim: trials are repeated until then)",
            std::string("10"));
   p.option("--rate", "HZ", "loop rate (default: the scenario's tactile rate; hw: 30)");
   p.flag("--json", "print the result as JSON (sim)");

@@ -23,7 +23,8 @@ int run_merge(int argc, char** argv) {
   for (int i = 1; i < argc; ++i) {
     const std::string_view a(argv[i]);
     if (a == "--help" || a == "-h") throw HelpRequested{p.usage()};
-    if (a.starts_with("-")) throw UsageError("fingerbench merge: unknown option '" + std::string(a) + "'");
+    if (a.starts_with("-"))
+      throw UsageError("fingerbench merge: unknown option '" + std::string(a) + "'");
     paths.emplace_back(a);
   }
   if (paths.size() < 2) throw UsageError("fingerbench merge: expected OUT IN... (see --help)");
@@ -40,8 +41,9 @@ int run_export(int argc, char** argv) {
   ArgParser p("fingerbench export", "Export a results database as one flat CSV row per trial.");
   p.positional("DB", "results database");
   p.option("--csv", "FILE", "CSV file to write", Required::Yes);
-  p.epilog("Columns: the trials table, derived totals, and param.KEY for every override key\n"
-           "(schema in results/README.md). pandas: pd.read_csv(FILE); R: read.csv(FILE).\n");
+  p.epilog(
+      "Columns: the trials table, derived totals, and param.KEY for every override key\n"
+      "(schema in results/README.md). pandas: pd.read_csv(FILE); R: read.csv(FILE).\n");
   const Args args = p.parse(argc, argv);
   const auto rows = bench::export_csv(args.get("DB"), args.get("--csv"));
   std::cout << args.get("--csv") << ": " << rows << " trials\n";
@@ -59,10 +61,11 @@ int run_report(int argc, char** argv) {
   options.plots = !args.flag("--no-plots");
   options.python = args.get("--python");
   const auto data = bench::write_report(args.get("DB"), args.get("--out"), options);
-  if (!options.plot_warning.empty()) std::cerr << "report: warning: " << options.plot_warning << "\n";
-  std::cout << args.get("--out") << "/report.md, report.html: " << data.stored_trials
-            << " trials, " << data.by_policy.size() << " policies, "
-            << data.by_policy_object_friction.size() << " policy x object x friction groups\n";
+  if (!options.plot_warning.empty())
+    std::cerr << "report: warning: " << options.plot_warning << "\n";
+  std::cout << args.get("--out") << "/report.md, report.html: " << data.stored_trials << " trials, "
+            << data.by_policy.size() << " policies, " << data.by_policy_object_friction.size()
+            << " policy x object x friction groups\n";
   return 0;
 }
 

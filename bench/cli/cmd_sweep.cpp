@@ -33,7 +33,7 @@ extern "C" void request_stop(int) { g_stop_requested.store(true); }
 // The first Ctrl-C asks for a clean stop; SA_RESETHAND makes a second one kill at once (the
 // database keeps every committed trial either way).
 void install_stop_handlers() {
-  struct sigaction action{};
+  struct sigaction action {};
   action.sa_handler = request_stop;
   action.sa_flags = SA_RESETHAND;
   sigemptyset(&action.sa_mask);
@@ -131,10 +131,9 @@ int run_sweep(int argc, char** argv) {
   const auto& s = result.stats;
   std::cerr << "sweep: " << s.ran << " trials run, " << s.already_stored << " already stored, "
             << s.in_shard << " in shard " << job.run.shard.str() << " of " << result.plan_trials
-            << "; " << bench::format_duration(s.wall_s) << " wall, database writes "
-            << std::fixed << std::setprecision(2)
-            << (s.wall_s > 0 ? 100.0 * s.db_write_s / s.wall_s : 0.0) << " % of it -> "
-            << job.out.string() << "\n";
+            << "; " << bench::format_duration(s.wall_s) << " wall, database writes " << std::fixed
+            << std::setprecision(2) << (s.wall_s > 0 ? 100.0 * s.db_write_s / s.wall_s : 0.0)
+            << " % of it -> " << job.out.string() << "\n";
   if (result.status == "interrupted") {
     std::cerr << "sweep: interrupted; continue with --resume\n";
     return 130;
@@ -142,7 +141,8 @@ int run_sweep(int argc, char** argv) {
   if (const auto dir = args.find("--report"); dir && !dir->empty()) {
     bench::ReportOptions options;
     bench::write_report(job.out, *dir, options);
-    if (!options.plot_warning.empty()) std::cerr << "report: warning: " << options.plot_warning << "\n";
+    if (!options.plot_warning.empty())
+      std::cerr << "report: warning: " << options.plot_warning << "\n";
     std::cerr << "report: " << *dir << "/report.md, " << *dir << "/report.html\n";
   }
   return 0;

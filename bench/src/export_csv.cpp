@@ -34,10 +34,14 @@ std::string real_text(double v) {
 
 std::string cell(const Statement& q, int column) {
   switch (sqlite3_column_type(q.handle(), column)) {
-    case SQLITE_NULL: return {};
-    case SQLITE_INTEGER: return std::to_string(q.int64(column));
-    case SQLITE_FLOAT: return real_text(q.real(column));
-    default: return csv_field(q.text(column));
+    case SQLITE_NULL:
+      return {};
+    case SQLITE_INTEGER:
+      return std::to_string(q.int64(column));
+    case SQLITE_FLOAT:
+      return real_text(q.real(column));
+    default:
+      return csv_field(q.text(column));
   }
 }
 
@@ -62,13 +66,13 @@ std::size_t export_csv(const std::filesystem::path& db_path, const std::filesyst
   try {
     std::ofstream csv(temp, std::ios::binary | std::ios::trunc);
     if (!csv) throw std::runtime_error(temp.string() + ": cannot write");
-    Statement trials(db,
-                     "SELECT t.*, max(max_pressure_kpa_f1, max_pressure_kpa_f2, max_pressure_kpa_f3)"
-                     " AS peak_pressure_kpa, readjustments_f1 + readjustments_f2 + readjustments_f3"
-                     " AS readjustments_total, contact_breaks_f1 + contact_breaks_f2 + "
-                     "contact_breaks_f3 AS contact_breaks_total FROM trials t ORDER BY trial_index");
-    Statement params(db,
-                     "SELECT trial_index, key, value FROM trial_params ORDER BY trial_index");
+    Statement trials(
+        db,
+        "SELECT t.*, max(max_pressure_kpa_f1, max_pressure_kpa_f2, max_pressure_kpa_f3)"
+        " AS peak_pressure_kpa, readjustments_f1 + readjustments_f2 + readjustments_f3"
+        " AS readjustments_total, contact_breaks_f1 + contact_breaks_f2 + "
+        "contact_breaks_f3 AS contact_breaks_total FROM trials t ORDER BY trial_index");
+    Statement params(db, "SELECT trial_index, key, value FROM trial_params ORDER BY trial_index");
     std::vector<int> columns;
     std::string header;
     for (int c = 0; c < trials.column_count(); ++c) {

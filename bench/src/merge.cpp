@@ -27,8 +27,8 @@ void copy_table(Database& db, const std::string& table, const std::string& shift
   for (const auto& c : columns_of(db, table)) {
     const std::string sep = list.empty() ? "" : ", ";
     list += sep + "\"" + c + "\"";
-    select += sep + (c == shifted_column ? "\"" + c + "\" + " + std::to_string(offset)
-                                         : "\"" + c + "\"");
+    select +=
+        sep + (c == shifted_column ? "\"" + c + "\" + " + std::to_string(offset) : "\"" + c + "\"");
   }
   db.exec("INSERT OR IGNORE INTO main." + table + " (" + list + ") SELECT " + select +
           " FROM src." + table);
@@ -72,15 +72,16 @@ MergeStats merge_databases(const std::filesystem::path& out,
           attach.run();
         }
         Transaction tx(db);
-        const auto conflicts = scalar(db,
-                                      "SELECT count(*) FROM src.trials s JOIN main.trials m "
-                                      "ON m.trial_index = s.trial_index AND m.trial_id <> s.trial_id");
+        const auto conflicts =
+            scalar(db,
+                   "SELECT count(*) FROM src.trials s JOIN main.trials m "
+                   "ON m.trial_index = s.trial_index AND m.trial_id <> s.trial_id");
         if (conflicts > 0) {
           throw std::invalid_argument("merge: " + in.string() + ": " + std::to_string(conflicts) +
                                       " trials disagree with earlier inputs");
         }
-        stats.duplicates += static_cast<std::size_t>(scalar(
-            db, "SELECT count(*) FROM src.trials s JOIN main.trials m USING (trial_index)"));
+        stats.duplicates += static_cast<std::size_t>(
+            scalar(db, "SELECT count(*) FROM src.trials s JOIN main.trials m USING (trial_index)"));
         const auto offset = scalar(db, "SELECT coalesce(max(id), 0) FROM main.experiments");
         copy_table(db, "experiments", "id", offset);
         copy_table(db, "trials", "experiment_id", offset);

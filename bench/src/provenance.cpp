@@ -71,8 +71,8 @@ Provenance collect_provenance() {
   p.host = host_name();
   p.cpu_model = cpu_model();
   p.compiler = __VERSION__;
-  p.bullet_version = std::to_string(BT_BULLET_VERSION / 100) + "." +
-                     std::to_string(BT_BULLET_VERSION % 100);
+  p.bullet_version =
+      std::to_string(BT_BULLET_VERSION / 100) + "." + std::to_string(BT_BULLET_VERSION % 100);
 #ifdef BT_USE_DOUBLE_PRECISION
   p.bullet_version += " (double)";
 #else

@@ -170,11 +170,20 @@ std::string html_escape(const std::string& s) {
   std::string out;
   for (const char c : s) {
     switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      default: out += c;
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      default:
+        out += c;
     }
   }
   return out;
@@ -201,8 +210,8 @@ std::vector<std::vector<std::string>> group_rows(const std::vector<GroupSummary>
 }
 
 std::vector<std::string> experiment_header() {
-  return {"run", "shard", "jobs", "status", "started", "finished", "git revision", "host", "CPU",
-          "compiler", "Bullet", "fingerbench"};
+  return {"run",          "shard", "jobs", "status",   "started", "finished",
+          "git revision", "host",  "CPU",  "compiler", "Bullet",  "fingerbench"};
 }
 
 std::vector<std::vector<std::string>> experiment_rows(const ReportData& d) {
@@ -216,8 +225,8 @@ std::vector<std::vector<std::string>> experiment_rows(const ReportData& d) {
 }
 
 std::string summary_line(const ReportData& d) {
-  return "Sweep **" + d.identity.name + "** (plan " + d.identity.plan_hash + "): " +
-         std::to_string(d.stored_trials) + " of " + std::to_string(d.identity.plan_trials) +
+  return "Sweep **" + d.identity.name + "** (plan " + d.identity.plan_hash +
+         "): " + std::to_string(d.stored_trials) + " of " + std::to_string(d.identity.plan_trials) +
          " trials stored, from `" + d.database + "`.";
 }
 
@@ -269,10 +278,11 @@ ReportData compute_report(const std::filesystem::path& db_path) {
   d.identity = store.identity();
   d.stored_trials = store.trial_count();
   {
-    Statement q(db,
-                "SELECT id, shard_index || '/' || shard_count, jobs, git_revision, host, cpu_model, "
-                "compiler, bullet_version, fingerbench_version, started_at, finished_at, status "
-                "FROM experiments ORDER BY id");
+    Statement q(
+        db,
+        "SELECT id, shard_index || '/' || shard_count, jobs, git_revision, host, cpu_model, "
+        "compiler, bullet_version, fingerbench_version, started_at, finished_at, status "
+        "FROM experiments ORDER BY id");
     while (q.step()) {
       ExperimentSummary e;
       e.id = q.int64(0);
@@ -305,8 +315,8 @@ ReportData compute_report(const std::filesystem::path& db_path) {
               "t.max_pressure_kpa_f3), t.readjustments_f1 + t.readjustments_f2 + "
               "t.readjustments_f3 FROM trials t ORDER BY t.trial_index");
   while (q.step()) {
-    rows.push_back({q.text(0), q.text(1), q.text(2), q.text(3), q.real(4), q.real(5), q.real(6),
-                    q.real(7)});
+    rows.push_back(
+        {q.text(0), q.text(1), q.text(2), q.text(3), q.real(4), q.real(5), q.real(6), q.real(7)});
   }
   std::vector<std::string> all_frictions;
   for (const auto& r : rows) all_frictions.push_back(r.friction);
@@ -370,10 +380,10 @@ std::string report_markdown(const ReportData& d, const std::vector<Plot>& plots)
 std::string report_html(const ReportData& d, const std::vector<Plot>& plots) {
   std::ostringstream out;
   const auto title = html_escape("fingerbench report: " + d.identity.name);
-  const std::string summary =
-      "Sweep <b>" + html_escape(d.identity.name) + "</b> (plan " + d.identity.plan_hash + "): " +
-      std::to_string(d.stored_trials) + " of " + std::to_string(d.identity.plan_trials) +
-      " trials stored, from <code>" + html_escape(d.database) + "</code>.";
+  const std::string summary = "Sweep <b>" + html_escape(d.identity.name) + "</b> (plan " +
+                              d.identity.plan_hash + "): " + std::to_string(d.stored_trials) +
+                              " of " + std::to_string(d.identity.plan_trials) +
+                              " trials stored, from <code>" + html_escape(d.database) + "</code>.";
   out << "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<title>" << title
       << "</title>\n<style>\nbody{font-family:sans-serif;max-width:1200px;margin:2em auto;"
          "padding:0 1em;color:#222}\ntable{border-collapse:collapse;margin:1em 0;font-size:90%}\n"
@@ -393,8 +403,8 @@ std::string report_html(const ReportData& d, const std::vector<Plot>& plots) {
           << "</figcaption></figure>\n";
     }
   }
-  out << "<h2>Runs (provenance)</h2>\n" << html_table(experiment_header(), experiment_rows(d))
-      << "</body>\n</html>\n";
+  out << "<h2>Runs (provenance)</h2>\n"
+      << html_table(experiment_header(), experiment_rows(d)) << "</body>\n</html>\n";
   return out.str();
 }
 

@@ -101,8 +101,8 @@ std::string meta_value(const Database& db, const std::string& key) {
   Statement q(db, "SELECT value FROM meta WHERE key = ?");
   q.bind(1, std::string_view(key));
   if (!q.step()) {
-    throw SqliteError(db.path().string() + ": not a fingerbench results database (no meta '" +
-                      key + "')");
+    throw SqliteError(db.path().string() + ": not a fingerbench results database (no meta '" + key +
+                      "')");
   }
   return q.text(0);
 }
@@ -135,7 +135,10 @@ void insert_trial(std::int64_t experiment_id, const TrialRecord& t,
   trial.run();
 
   for (const auto& [key, value] : p.request.overrides) {
-    RowBinder(param).add(index).add(std::string_view(key)).add(std::string_view(value))
+    RowBinder(param)
+        .add(index)
+        .add(std::string_view(key))
+        .add(std::string_view(value))
         .add(static_cast<std::int64_t>(swept.count(key)));
     param.run();
   }
@@ -178,7 +181,8 @@ ResultsStore::ResultsStore(Database db) : db_(std::move(db)) {}
 
 ResultsStore ResultsStore::create(const std::filesystem::path& path, const PlanIdentity& identity) {
   if (std::filesystem::exists(path)) {
-    throw SqliteError(path.string() + ": already exists (use --resume to continue it, or remove it)");
+    throw SqliteError(path.string() +
+                      ": already exists (use --resume to continue it, or remove it)");
   }
   if (path.has_parent_path()) std::filesystem::create_directories(path.parent_path());
   const auto temp = path.string() + ".tmp-" + std::to_string(getpid());

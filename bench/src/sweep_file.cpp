@@ -123,9 +123,9 @@ Axis read_axis(const io::ConfigValue& item) {
     const auto& z = std::get<ZipAxis>(axis);
     for (const auto& c : z.columns) {
       if (c.values.size() != z.columns.front().values.size()) {
-        throw io::ConfigError(c.where.str() + ": key '" + c.key + "': zip lists differ in length (" +
-                              std::to_string(c.values.size()) + " values, but " +
-                              z.columns.front().key + " has " +
+        throw io::ConfigError(c.where.str() + ": key '" + c.key +
+                              "': zip lists differ in length (" + std::to_string(c.values.size()) +
+                              " values, but " + z.columns.front().key + " has " +
                               std::to_string(z.columns.front().values.size()) + ")");
       }
     }
@@ -220,8 +220,8 @@ SweepSpec parse_sweep(std::string_view text, const std::string& source_name,
 
 void validate_sweep(const SweepSpec& spec, const RequestValidator& validate) {
   if (!validate) return;
-  const std::uint64_t seed = spec.seeds.empty() ? derived_seeds(spec.seed, 1).front()
-                                                : spec.seeds.front();
+  const std::uint64_t seed =
+      spec.seeds.empty() ? derived_seeds(spec.seed, 1).front() : spec.seeds.front();
   // The message of validating base + these points, empty when valid.
   auto problem = [&](const SweepSpec& s, std::span<const AxisPoint* const> points) {
     try {

@@ -21,8 +21,8 @@ double seconds_since(Clock::time_point start) {
 }
 
 std::string describe(const PlannedTrial& t) {
-  std::string s = "trial " + std::to_string(t.index) + " (" + t.id + ", seed " +
-                  std::to_string(t.request.seed);
+  std::string s =
+      "trial " + std::to_string(t.index) + " (" + t.id + ", seed " + std::to_string(t.request.seed);
   for (const auto& [key, value] : t.request.overrides) s += ", " + key + "=" + value;
   return s + ")";
 }

@@ -29,9 +29,7 @@ std::string format_real(double value) {
 
 // A uniform real in [0, 1) from the top 53 bits: exact, and the same on every platform (unlike
 // std::uniform_real_distribution, whose algorithm the standard leaves open).
-double unit_interval(std::mt19937_64& rng) {
-  return static_cast<double>(rng() >> 11U) * 0x1.0p-53;
-}
+double unit_interval(std::mt19937_64& rng) { return static_cast<double>(rng() >> 11U) * 0x1.0p-53; }
 
 std::uint64_t below(std::mt19937_64& rng, std::uint64_t n) { return rng() % n; }
 

@@ -1,11 +1,28 @@
 #include "fingerbench/hw/puck_emulator.hpp"
 
+#include <linux/can.h>
+#include <linux/can/error.h>
+#include <unistd.h>
+
+#include <algorithm>
+
 #include "fingerbench/hw/puck_protocol.hpp"
 
 namespace fingerbench::hw {
 namespace {
 // Group memberships of hand pucks (pyHand defaults GRPA/B/C = 0/7/5).
 constexpr std::array<std::uint8_t, 3> kPuckGroups = {kGroupEveryone, 7, kHandGroup};
+
+// Answers go back on the bus the request came from.
+class BusSink final : public FrameSink {
+ public:
+  explicit BusSink(CanBus& bus) : bus_(bus) {}
+  void emit(const CanFrame& f) override { bus_.send(f); }
+
+ private:
+  CanBus& bus_;
+};
+
 }  // namespace
 
 PuckEmulator::PuckEmulator(EmulatedHandModel& model, const PuckEmulatorConfig& config)
@@ -39,10 +56,78 @@ bool PuckEmulator::accepts(int motor, const CanFrame& frame) const {
   return false;
 }
 
+void PuckEmulator::schedule_faults(std::uint64_t after_frames, const PuckFaults& faults) {
+  const auto at = std::upper_bound(
+      scheduled_.begin(), scheduled_.end(), after_frames,
+      [](std::uint64_t n, const std::pair<std::uint64_t, PuckFaults>& e) { return n < e.first; });
+  scheduled_.insert(at, {after_frames, faults});
+}
+
+void PuckEmulator::apply_scheduled() {
+  while (!scheduled_.empty() && scheduled_.front().first <= handled_) {
+    faults_ = scheduled_.front().second;
+    scheduled_.erase(scheduled_.begin());
+  }
+  if (faults_.bus_off && !bus_off_sent_) {
+    bus_off_sent_ = true;
+    held_.clear();  // frames queued in a controller that goes bus-off are lost
+    if (bus_off_hook_) bus_off_hook_();
+  }
+}
+
+void PuckEmulator::pump(FrameSink& out) {
+  const auto now = Clock::now();
+  for (auto it = held_.begin(); it != held_.end();) {
+    if (it->due <= now) {
+      out.emit(it->frame);
+      it = held_.erase(it);
+    } else {
+      ++it;
+    }
+  }
+}
+
+RecvStatus PuckEmulator::serve(CanBus& bus, std::chrono::microseconds timeout) {
+  if (!held_.empty()) {
+    const auto next = std::min_element(held_.begin(), held_.end(), [](const auto& a, const auto& b) {
+                        return a.due < b.due;
+                      })->due;
+    const auto until_due =
+        std::chrono::duration_cast<std::chrono::microseconds>(next - Clock::now());
+    timeout = std::clamp(until_due, std::chrono::microseconds(0), timeout);
+  }
+  BusSink sink(bus);
+  CanFrame in;
+  const RecvStatus s = bus.receive(in, timeout);
+  if (s == RecvStatus::Frame) on_frame(in, sink);
+  pump(sink);
+  return s;
+}
+
+void PuckEmulator::reply(int motor, const CanFrame& frame, FrameSink& out) {
+  const auto m = static_cast<std::size_t>(motor);
+  Puck& p = pucks_[m];
+  const int every = faults_.drop_every[m];
+  ++p.replies;
+  if (every > 0 && p.replies % static_cast<std::uint64_t>(every) == 0) {
+    ++dropped_;
+    return;
+  }
+  if (faults_.reply_delay[m].count() > 0) {
+    ++delayed_;
+    held_.push_back({Clock::now() + faults_.reply_delay[m], frame});
+    return;
+  }
+  out.emit(frame);
+}
+
 void PuckEmulator::on_frame(const CanFrame& frame, FrameSink& out) {
+  pump(out);
   const auto msg = decode_property(frame);
   if (!msg) return;  // a puck ignores what it cannot parse
   ++handled_;
+  apply_scheduled();
+  if (faults_.bus_off) return;
   for (int m = 0; m < 4; ++m) {
     if (faults_.silent[static_cast<std::size_t>(m)] || !accepts(m, frame)) continue;
     auto& values = pucks_[static_cast<std::size_t>(m)].values;
@@ -70,7 +155,13 @@ void PuckEmulator::handle_get(int motor, int prop_id, FrameSink& out) {
     r.primary = faults_.position_out_of_range[m] ? kPosition22Max : model_.position_counts(motor);
     r.has_secondary = config_.secondary_encoder;
     r.secondary = model_.joint_counts(motor);
-    out.emit(encode_position_reply(r));
+    CanFrame reply_frame = encode_position_reply(r);
+    int& corrupt = faults_.corrupt_positions[m];
+    if (corrupt != 0) {
+      reply_frame.dlc = 5;  // neither 3 nor 6 bytes: no puck sends this
+      if (corrupt > 0) --corrupt;
+    }
+    reply(motor, reply_frame, out);
     return;
   }
   if (prop_id == table_.id(Prop::TACT) &&
@@ -86,8 +177,7 @@ void PuckEmulator::handle_get(int motor, int prop_id, FrameSink& out) {
   const Prop prop = table_.find(prop_id);
   const SetWidth w = prop != Prop::Count && is_32bit(prop) ? SetWidth::Bits32 : SetWidth::Bits16;
   if (w == SetWidth::Bits16 && (value < -32768 || value > 65535)) value = 0;
-  CanFrame reply = encode_set(puck_to_group(puck, kGroupPropertyReply), prop_id, value, w);
-  out.emit(reply);
+  reply(motor, encode_set(puck_to_group(puck, kGroupPropertyReply), prop_id, value, w), out);
 }
 
 void PuckEmulator::handle_set(int motor, int prop_id, std::int32_t value, FrameSink& out) {
@@ -128,8 +218,15 @@ void PuckEmulator::send_tactile(int motor, FrameSink& out) {
     CanFrame frame = encode_tactile_full(f);
     if (faults_.corrupt_tactile[m])
       frame.data[0] = static_cast<std::uint8_t>(0x70 | (frame.data[0] & 0x0F));
-    out.emit(frame);
+    reply(motor, frame, out);
   }
+}
+
+bool send_bus_off_error_frame(SocketCanBus& bus) {
+  can_frame raw{};
+  raw.can_id = CAN_ERR_FLAG | CAN_ERR_BUSOFF;
+  raw.len = CAN_ERR_DLC;
+  return ::write(bus.fd(), &raw, sizeof raw) == static_cast<ssize_t>(sizeof raw);
 }
 
 }  // namespace fingerbench::hw

@@ -21,6 +21,7 @@ import math
 import os
 import sqlite3
 import sys
+import urllib.parse
 
 import matplotlib
 
@@ -90,7 +91,9 @@ class Trials:
 
 def load_database(path):
     t = Trials()
-    db = sqlite3.connect("file:%s?mode=ro" % path, uri=True)
+    # mode=rw (never create): a read-only connection to a WAL database would leave its -wal and
+    # -shm files behind; this one only reads, and as the last connection it removes them.
+    db = sqlite3.connect("file:%s?mode=rw" % urllib.parse.quote(os.path.abspath(path)), uri=True)
     params = {}
     for index, key, value in db.execute("SELECT trial_index, key, value FROM trial_params"):
         params.setdefault(index, {})[key] = value

@@ -151,6 +151,9 @@ Scenario load_scenario(const std::string& name_or_path, std::span<const std::str
     s.grasp.settle_time_s = grasp->non_negative("settle_time_s", s.grasp.settle_time_s);
     s.grasp.close_overshoot_counts =
         grasp->non_negative("close_overshoot_counts", s.grasp.close_overshoot_counts);
+    s.grasp.hold_torque_nm = grasp->non_negative("hold_torque_nm", s.grasp.hold_torque_nm);
+    if (s.grasp.hold_torque_nm > s.hand.max_torque_nm)
+      grasp->get("hold_torque_nm").fail("exceeds hand.max_torque_nm");
   }
   if (const auto lift = root.optional_mapping("lift")) {
     s.lift.height_m = lift->non_negative("height_m", s.lift.height_m);
@@ -163,8 +166,9 @@ Scenario load_scenario(const std::string& name_or_path, std::span<const std::str
     p.rotation_rad = path_map->number("rotate_deg", 0.0, {-180.0, 180.0}) * kDegToRad;
     p.rotation_axis = path_map->vector3("axis", Eigen::Vector3d::UnitZ());
     p.spread_delta_rad = path_map->number("spread_delta_deg", 0.0, {-180.0, 180.0}) * kDegToRad;
-    p.steps = static_cast<int>(path_map->integer("steps", 0, 0, 100000));
-    p.max_step_m = path_map->positive("max_step_m", p.max_step_m);
+    s.executed_steps = static_cast<int>(path_map->integer("steps", 0, 0, 100000));
+    p.max_step_m = path_map->positive("plan_step_mm", p.max_step_m * 1e3) * 1e-3;
+    p.max_step_rad = path_map->positive("plan_step_deg", p.max_step_rad / kDegToRad) * kDegToRad;
     if (p.rotation_rad != 0.0 && p.rotation_axis.norm() == 0.0)
       path_map->get("axis").fail("must not be zero when rotate_deg is set");
     s.path = p;
@@ -276,7 +280,8 @@ nlohmann::json scenario_params_json(const Scenario& s) {
   if (s.hand.spread_rad) j["hand"]["spread_rad"] = *s.hand.spread_rad;
   j["grasp"] = {{"close_time_s", s.grasp.close_time_s},
                 {"settle_time_s", s.grasp.settle_time_s},
-                {"close_overshoot_counts", s.grasp.close_overshoot_counts}};
+                {"close_overshoot_counts", s.grasp.close_overshoot_counts},
+                {"hold_torque_nm", s.grasp.hold_torque_nm}};
   if (s.grasp.object_in_palm_m) j["grasp"]["object_in_palm_m"] = vec3(*s.grasp.object_in_palm_m);
   j["lift"] = {{"height_m", s.lift.height_m},
                {"speed_m_s", s.lift.speed_m_s},
@@ -286,8 +291,9 @@ nlohmann::json scenario_params_json(const Scenario& s) {
                  {"rotate_rad", s.path->rotation_rad},
                  {"axis", vec3(s.path->rotation_axis)},
                  {"spread_delta_rad", s.path->spread_delta_rad},
-                 {"steps", s.path->steps},
-                 {"max_step_m", s.path->max_step_m}};
+                 {"executed_steps", s.executed_steps},
+                 {"plan_step_m", s.path->max_step_m},
+                 {"plan_step_rad", s.path->max_step_rad}};
   }
   j["planner"] = {{"bias_counts", s.planner_errors.bias_counts},
                   {"noise_counts", s.planner_errors.noise_counts},

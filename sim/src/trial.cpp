@@ -76,6 +76,47 @@ Eigen::Vector3d planned_relative_to_tips(const HandConfig& hand, const PlanWaypo
   return w.object_pose.translation() - c / 3.0;
 }
 
+// The planner's waypoints (at its own resolution) executed as linear ramps of counts over
+// `executed_steps` frames for the whole path; a truncated plan ends the ramp where it ends.
+// Waypoint 0 (the grasp itself) is not repeated.
+std::vector<core::MotorCounts> ramp_trajectory(const Plan& plan, int planned_steps,
+                                               int executed_steps) {
+  std::vector<core::MotorCounts> out;
+  const auto last = static_cast<double>(plan.waypoints.size() - 1);
+  for (int j = 1; j <= executed_steps; ++j) {
+    const double u = static_cast<double>(j) * planned_steps / executed_steps;
+    if (u > last + 1e-9) break;
+    const auto i0 = static_cast<std::size_t>(std::floor(u));
+    const std::size_t i1 = std::min(i0 + 1, plan.waypoints.size() - 1);
+    const double w = u - static_cast<double>(i0);
+    core::MotorCounts c{};
+    for (std::size_t m = 0; m < c.size(); ++m) {
+      const double a = plan.waypoints[i0].counts[m];
+      const double b = plan.waypoints[i1].counts[m];
+      c[m] = static_cast<std::int32_t>(std::lround(a + w * (b - a)));
+    }
+    out.push_back(c);
+  }
+  return out;
+}
+
+// The BH8-280's fingers are not backdrivable (worm drives, fact sheet 1.2): a finger stopped on
+// the object keeps its place against loads well above its squeeze. Modelled as a stiff hold:
+// each finger's target goes where the puck's PD asks for exactly the squeeze it applies now, and
+// its torque ceiling is raised to hold_torque_nm, which the object's loads do not reach. From
+// here on the squeeze follows the position targets (the planner's steps, the readjustments).
+void hold_grasp(SimHand& hand, Scene& scene, double hold_torque_nm, core::MotorCounts& target) {
+  const core::MotorCounts measured = hand.positions();
+  const double stiffness = scene.hand().config().drive.stiffness_nm_per_rad;
+  for (int f = 1; f <= core::kFingerCount; ++f) {
+    const auto i = static_cast<std::size_t>(f - 1);
+    const double squeeze_nm = std::abs(scene.hand().proximal_drive_torque_nm(f));
+    target[i] = measured[i] + kin::proximal_counts(squeeze_nm / stiffness);
+    hand.set_torque_limit(f, hold_torque_nm);
+  }
+  hand.command_positions(target);
+}
+
 std::vector<std::string> override_texts(const TrialRequest& r) {
   std::vector<std::string> out;
   out.reserve(r.overrides.size());
@@ -189,6 +230,7 @@ TrialResult run_trial(const TrialRequest& request) {
     clock.sleep_until(scene.time_s() + 0.05);
   clock.sleep_until(scene.time_s() + s.lift.settle_time_s);
   const double lifted_z = scene.object_pose().translation().z();
+  if (s.grasp.hold_torque_nm > 0.0) hold_grasp(hand, scene, s.grasp.hold_torque_nm, target);
 
   // 3. Plan from the grasp as it is: the commanded counts and the object's measured pose.
   Grasp grasp;
@@ -198,8 +240,10 @@ TrialResult run_trial(const TrialRequest& request) {
   const Plan plan = plan_path(s.object, grasp, setup.path, planner_options, s.planner_errors);
   planner_wall_s +=
       std::chrono::duration<double>(std::chrono::steady_clock::now() - plan_start).count();
-  std::vector<core::MotorCounts> trajectory = plan.trajectory();
-  if (!trajectory.empty()) trajectory.erase(trajectory.begin());  // [0] is the grasp itself
+  const int planned_steps = std::max(1, plan.planned_steps);
+  const int executed_steps = s.executed_steps > 0 ? s.executed_steps : planned_steps;
+  const std::vector<core::MotorCounts> trajectory =
+      ramp_trajectory(plan, planned_steps, executed_steps);
 
   // 4. The task: the policy at the tactile rate, physics in between.
   recorder.set_phase("task");
@@ -255,10 +299,14 @@ TrialResult run_trial(const TrialRequest& request) {
     }
     r.stop_finger = outcome.finger;
   }
-  const std::size_t done = std::min(outcome.waypoints_done, plan.waypoints.size() - 1);
+  const std::size_t done = std::min(
+      static_cast<std::size_t>(std::floor(static_cast<double>(outcome.waypoints_done) *
+                                          planned_steps / executed_steps)),
+      plan.waypoints.size() - 1);
   const Eigen::Isometry3d object_in_palm = scene.hand().palm_pose().inverse() * scene.object_pose();
-  r.metrics.goal_error_mm =
-      1e3 * (object_in_palm.translation() - plan.waypoints.back().object_pose.translation()).norm();
+  // The goal is the end of the desired path, even when the planner could not reach it.
+  const Eigen::Vector3d goal = grasp.object_pose.translation() + setup.path.translation_m;
+  r.metrics.goal_error_mm = 1e3 * (object_in_palm.translation() - goal).norm();
   const Eigen::Vector3d planned_change =
       planned_relative_to_tips(hand_config, plan.waypoints[done]) -
       planned_relative_to_tips(hand_config, plan.waypoints[0]);
@@ -271,7 +319,9 @@ TrialResult run_trial(const TrialRequest& request) {
   r.params = scenario_params_json(s);
   r.params["seed"] = request.seed;
   r.params["overrides"] = override_texts(request);
-  r.params["plan"] = {{"steps", plan.planned_steps},
+  r.params["plan"] = {{"planned_steps", plan.planned_steps},
+                      {"executed_steps", executed_steps},
+                      {"trajectory_waypoints", trajectory.size()},
                       {"truncated", plan.truncated},
                       {"truncation", plan.truncation},
                       {"waypoints_executed", done},

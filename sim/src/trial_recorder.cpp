@@ -56,6 +56,7 @@ void TrialRecorder::sample() {
   SeriesSample s;
   s.time_s = scene_.time_s();
   s.counts = hand_.positions();
+  s.target_counts = scene_.hand().commanded_counts();
   s.max_pressure_kpa =
       core::finger_max_pressure(hand_.tactile_layout(), hand_.tactile().pressures_kpa);
   const Eigen::Isometry3d pose = scene_.object_pose();

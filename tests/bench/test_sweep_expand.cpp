@@ -50,9 +50,8 @@ fb::RandomAxis random_axis(int samples) {
 
 TEST(Expand, GridIsCartesianWithLastKeyFastestAndSeedsInnermost) {
   auto spec = base_spec();
-  spec.axes.push_back(fb::GridAxis{{column("policy", {"paper", "pi"}),
-                                    column("object.friction", {"0.3", "0.6", "0.9"})},
-                                   {}});
+  spec.axes.push_back(fb::GridAxis{
+      {column("policy", {"paper", "pi"}), column("object.friction", {"0.3", "0.6", "0.9"})}, {}});
   spec.seeds = {5, 6};
   const auto plan = fb::expand(spec);
   ASSERT_EQ(plan.trials.size(), 2u * 3u * 2u);
@@ -68,9 +67,9 @@ TEST(Expand, GridIsCartesianWithLastKeyFastestAndSeedsInnermost) {
 
 TEST(Expand, ZipTakesListsInParallelAndAxesMultiply) {
   auto spec = base_spec();
-  spec.axes.push_back(fb::ZipAxis{{column("object", {"soda-can", "tin", "mug"}),
-                                   column("object.mass", {"0.3", "0.5", "0.2"})},
-                                  {}});
+  spec.axes.push_back(fb::ZipAxis{
+      {column("object", {"soda-can", "tin", "mug"}), column("object.mass", {"0.3", "0.5", "0.2"})},
+      {}});
   spec.axes.push_back(fb::GridAxis{{column("policy", {"paper", "squeeze"})}, {}});
   const auto plan = fb::expand(spec);
   ASSERT_EQ(plan.trials.size(), 3u * 2u);
@@ -81,8 +80,8 @@ TEST(Expand, ZipTakesListsInParallelAndAxesMultiply) {
 
 TEST(Expand, UnequalZipAndEmptyAxesAreRejected) {
   auto spec = base_spec();
-  spec.axes.push_back(fb::ZipAxis{{column("object", {"tin", "mug"}), column("object.mass", {"0.3"})},
-                                  {}});
+  spec.axes.push_back(
+      fb::ZipAxis{{column("object", {"tin", "mug"}), column("object.mass", {"0.3"})}, {}});
   EXPECT_THROW(fb::expand(spec), std::invalid_argument);
   spec.axes = {fb::GridAxis{{column("policy", {})}, {}}};
   EXPECT_THROW(fb::expand(spec), std::invalid_argument);
@@ -202,8 +201,8 @@ TEST(Expand, DerivedSeedsAreDeterministicDistinctAndSmall) {
 
 TEST(Shard, PartitionsThePlan) {
   auto spec = base_spec();
-  spec.axes.push_back(fb::GridAxis{{column("object.friction", {"0.1", "0.2", "0.3", "0.4", "0.5"})},
-                                   {}});
+  spec.axes.push_back(
+      fb::GridAxis{{column("object.friction", {"0.1", "0.2", "0.3", "0.4", "0.5"})}, {}});
   spec.seeds = {1, 2};
   const auto plan = fb::expand(spec);
   for (int n = 1; n <= 4; ++n) {

@@ -14,9 +14,9 @@ namespace {
 
 // Stands in for the scenario loader: knows a few keys, checks numbers and policy names.
 void fake_validate(const fingerbench::sim::TrialRequest& r) {
-  static const std::set<std::string> kKeys = {"object", "object.friction", "object.mass",
-                                              "policy", "sensor.noise_std_kpa",
-                                              "planner.bias_counts"};
+  static const std::set<std::string> kKeys = {
+      "object", "object.friction",      "object.mass",
+      "policy", "sensor.noise_std_kpa", "planner.bias_counts"};
   if (r.scenario != "paper-cylinder") throw std::invalid_argument("unknown scenario " + r.scenario);
   for (const auto& [key, value] : r.overrides) {
     if (kKeys.count(key) == 0) throw std::invalid_argument("unknown key '" + key + "'");
@@ -75,8 +75,9 @@ TEST(SweepFile, ParsesAllAxisKindsAndCounts) {
   EXPECT_EQ(s.text, kGood);
   // The zip's mass replaces the base mass.
   const auto& o = s.plan.trials.front().request.overrides;
-  EXPECT_NE(std::find(o.begin(), o.end(), std::pair<std::string, std::string>{"object.mass", "0.35"}),
-            o.end());
+  EXPECT_NE(
+      std::find(o.begin(), o.end(), std::pair<std::string, std::string>{"object.mass", "0.35"}),
+      o.end());
   EXPECT_EQ(load(kGood).plan.plan_hash, s.plan.plan_hash);
 }
 
@@ -96,8 +97,8 @@ TEST(SweepFile, UnknownSweepKeyNamesFileLineAndKey) {
 }
 
 TEST(SweepFile, UnknownOverrideKeyNamesItsLine) {
-  const auto e = error_of(
-      "name: a\nscenario: paper-cylinder\naxes:\n  - grid:\n      object.colour: [red]\n");
+  const auto e =
+      error_of("name: a\nscenario: paper-cylinder\naxes:\n  - grid:\n      object.colour: [red]\n");
   EXPECT_NE(e.find("sweep.yaml:5:"), std::string::npos) << e;
   EXPECT_NE(e.find("object.colour"), std::string::npos) << e;
 }
@@ -106,7 +107,8 @@ TEST(SweepFile, WrongTypesAreRejectedWithTheirLocation) {
   auto e = error_of("name: a\nscenario: paper-cylinder\nseeds: many\n");
   EXPECT_NE(e.find("sweep.yaml:3:"), std::string::npos) << e;
   EXPECT_NE(e.find("seeds"), std::string::npos) << e;
-  e = error_of("name: a\nscenario: paper-cylinder\naxes:\n  - grid:\n      object.mass: [0.2, heavy]\n");
+  e = error_of(
+      "name: a\nscenario: paper-cylinder\naxes:\n  - grid:\n      object.mass: [0.2, heavy]\n");
   EXPECT_NE(e.find("sweep.yaml:5:"), std::string::npos) << e;
   EXPECT_NE(e.find("key 'object.mass'"), std::string::npos) << e;
   e = error_of("name: a\nscenario: paper-cylinder\naxes:\n  - grid:\n      policy: paper\n");

@@ -140,8 +140,9 @@ TEST_F(SweepRun, OneAndTwoJobsGiveIdenticalDatabases) {
 TEST_F(SweepRun, ExperimentRowRecordsProvenance) {
   run(job("p.sqlite"));
   fb::Database db(dir_ / "p.sqlite", fb::Database::Mode::ReadOnly);
-  fb::Statement q(db, "SELECT sweep_text, status, finished_at, compiler, bullet_version, "
-                      "cpu_model, git_revision FROM experiments");
+  fb::Statement q(db,
+                  "SELECT sweep_text, status, finished_at, compiler, bullet_version, "
+                  "cpu_model, git_revision FROM experiments");
   ASSERT_TRUE(q.step());
   EXPECT_EQ(q.text(0), kSweep);
   EXPECT_EQ(q.text(1), "completed");
@@ -210,10 +211,12 @@ TEST_F(SweepRun, KilledProcessLosesNoCommittedTrial) {
   if (child == 0) {  // a slow sweep, killed below
     auto j = job("killed.sqlite", 2);
     try {
-      fb::execute_sweep(j, [](const TrialRequest& r) {
-        std::this_thread::sleep_for(std::chrono::milliseconds(40));
-        return fb::fake_trial(r);
-      }, {});
+      fb::execute_sweep(j,
+                        [](const TrialRequest& r) {
+                          std::this_thread::sleep_for(std::chrono::milliseconds(40));
+                          return fb::fake_trial(r);
+                        },
+                        {});
     } catch (...) {
     }
     _exit(0);
@@ -264,8 +267,7 @@ TEST_F(SweepRun, ShardsMergedEqualTheUnshardedSweep) {
 TEST_F(SweepRun, MergeRefusesDatabasesOfDifferentSweeps) {
   run(job("a.sqlite"));
   auto other = job("b.sqlite");
-  other.sweep_file = write("other.yaml",
-                           "name: other\nscenario: paper-cylinder\nseeds: 2\n");
+  other.sweep_file = write("other.yaml", "name: other\nscenario: paper-cylinder\nseeds: 2\n");
   run(other);
   const fs::path inputs[] = {dir_ / "a.sqlite", dir_ / "b.sqlite"};
   try {
@@ -319,15 +321,17 @@ TEST_F(SweepRun, CsvExportHasOneRowPerTrialAndParamColumns) {
   std::string header;
   std::getline(in, header);
   EXPECT_EQ(header.rfind("trial_index,trial_id,", 0), 0u) << header;
-  for (const char* column : {"outcome", "peak_pressure_kpa", "param.policy", "param.object.friction",
-                             "param.sensor.noise_std_kpa", "param.object.mass"}) {
+  for (const char* column :
+       {"outcome", "peak_pressure_kpa", "param.policy", "param.object.friction",
+        "param.sensor.noise_std_kpa", "param.object.mass"}) {
     EXPECT_NE(header.find(column), std::string::npos) << column;
   }
   EXPECT_EQ(header.find("params_json"), std::string::npos);
   std::size_t rows = 0;
   for (std::string line; std::getline(in, line);) {
     ++rows;
-    EXPECT_EQ(std::count(line.begin(), line.end(), ','), std::count(header.begin(), header.end(), ','));
+    EXPECT_EQ(std::count(line.begin(), line.end(), ','),
+              std::count(header.begin(), header.end(), ','));
   }
   EXPECT_EQ(rows, kTrials);
 }

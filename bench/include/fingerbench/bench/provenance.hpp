@@ -9,8 +9,8 @@ struct Provenance {
   std::string git_revision;  // `git rev-parse HEAD` of the source tree, "+dirty" if modified;
                              // "unknown" when git or the tree is unavailable
   std::string host;
-  std::string cpu_model;     // "model name" of /proc/cpuinfo
-  std::string compiler;      // __VERSION__ of the compiler that built fingerbench
+  std::string cpu_model;  // "model name" of /proc/cpuinfo
+  std::string compiler;   // __VERSION__ of the compiler that built fingerbench
   std::string bullet_version;
   std::string fingerbench_version;
 };

@@ -15,14 +15,14 @@ namespace fingerbench::bench {
 
 struct GroupSummary {
   std::string policy;
-  std::string object;    // "" in the per-policy table
+  std::string object;  // "" in the per-policy table
   // The object's friction coefficient as swept or in force ("" per policy); for a random axis
   // (more than 12 distinct values) a bin "lo–hi" of 10 equal-width bins.
   std::string friction;
   int trials = 0;
-  Proportion success;   // outcome "completed"
-  Proportion stop;      // "weak_contact_stop" or "pressure_change_stop"
-  Proportion drop;      // "dropped"
+  Proportion success;  // outcome "completed"
+  Proportion stop;     // "weak_contact_stop" or "pressure_change_stop"
+  Proportion drop;     // "dropped"
   int timeouts = 0;
   double median_slip_mm = 0.0;
   double median_goal_error_mm = 0.0;

@@ -52,9 +52,9 @@ class Statement {
   Statement& bind(int index, std::string_view value);
   Statement& bind_null(int index);
 
-  bool step();        // true while a row is available
-  void run();         // step to completion (INSERT, UPDATE, ...), then reset
-  void reset();       // ready to bind and run again
+  bool step();   // true while a row is available
+  void run();    // step to completion (INSERT, UPDATE, ...), then reset
+  void reset();  // ready to bind and run again
   bool is_null(int column) const;
   std::int64_t int64(int column) const;
   double real(int column) const;

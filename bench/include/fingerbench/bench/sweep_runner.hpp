@@ -24,19 +24,19 @@ using TrialFunction = std::function<sim::TrialResult(const sim::TrialRequest&)>;
 struct RunOptions {
   int jobs = 1;
   Shard shard;
-  std::ostream* progress = nullptr;         // none when null
-  bool live_progress = false;               // '\r' updates (a terminal) vs one line per 10 %
+  std::ostream* progress = nullptr;           // none when null
+  bool live_progress = false;                 // '\r' updates (a terminal) vs one line per 10 %
   const std::atomic<bool>* cancel = nullptr;  // set (e.g. by SIGINT): stop taking new trials
 };
 
 struct RunStats {
-  std::size_t in_shard = 0;       // trials of the plan in this shard
+  std::size_t in_shard = 0;        // trials of the plan in this shard
   std::size_t already_stored = 0;  // skipped: their id was in the database
-  std::size_t ran = 0;            // run and committed now
+  std::size_t ran = 0;             // run and committed now
   bool interrupted = false;
   double wall_s = 0.0;
-  double db_write_s = 0.0;        // time inside ResultsStore::write_trials
-  double trial_wall_s = 0.0;      // sum of the trials' own wall times (TrialResult::wall_time_s)
+  double db_write_s = 0.0;    // time inside ResultsStore::write_trials
+  double trial_wall_s = 0.0;  // sum of the trials' own wall times (TrialResult::wall_time_s)
 };
 
 // Runs the plan's trials of `options.shard` that `store` does not hold yet. A trial that throws

@@ -39,6 +39,10 @@ struct GraspSetup {
   double close_time_s = 1.5;                        // fingers close on the object
   double settle_time_s = 0.3;                       // before the lift, pressures settle
   double close_overshoot_counts = 6000;  // close target beyond the nominal touch (squeezes)
+  // > 0: after the lift each finger holds its position (the worm drive is not backdrivable):
+  // its target is set where the puck's PD asks for exactly its present squeeze, under this torque
+  // ceiling. 0: the fingers stay torque-saturated at grasp_torque_nm (backdrivable).
+  double hold_torque_nm = 0.0;
 };
 
 struct LiftSetup {
@@ -70,6 +74,11 @@ struct Scenario {
   GraspSetup grasp;
   LiftSetup lift;
   std::optional<ObjectPath> path;    // default: the planner's default path for the object
+  // Waypoints executed (one per tactile frame, readjustments aside): the planner's waypoints, at
+  // its own resolution (path->max_step_m / max_step_rad), are executed as linear ramps of motor
+  // counts spread over this many frames, as the slopes of the paper's Figure 6a. 0 = one frame
+  // per planned waypoint.
+  int executed_steps = 0;
   PlannerErrorModel planner_errors;  // seed is set from the trial seed
   double planner_squeeze_m = 0.0;
   SensorModelConfig sensor;  // seed is set from the trial seed

@@ -39,6 +39,7 @@ struct TrialMetrics {
 struct SeriesSample {
   double time_s = 0.0;
   core::MotorCounts counts{};
+  core::MotorCounts target_counts{};  // the puck targets (planner + readjustment offsets)
   core::FingerValues max_pressure_kpa{};
   std::array<double, 7> object_pose{};  // x y z (m) qw qx qy qz, world frame
   // Ground truth beside the sensor: Bullet's normal force of each finger's proximal and distal
