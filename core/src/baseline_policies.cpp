@@ -7,27 +7,14 @@
 namespace fingerbench::core {
 namespace {
 
-Event event_at(const Observation& obs, int finger, Action a, Reason r, double value) {
-  Event e;
-  e.time_s = obs.time_s;
-  e.seq = obs.seq;
-  e.waypoint = static_cast<std::uint32_t>(obs.waypoints_done);
-  e.finger = finger;
-  e.action = a;
-  e.reason = r;
-  e.pressures_kpa = obs.finger_max_kpa;
-  e.value = value;
-  return e;
-}
-
 // One waypoint per frame; Completed after the last (shared by squeeze and pi).
 void advance_or_complete(const Observation& obs, EventSink& events, Command& cmd) {
   if (obs.waypoints_done < obs.waypoint_count) {
-    events.on_event(event_at(obs, 0, Action::Advance, Reason::PlannerStep,
-                             static_cast<double>(obs.waypoints_done + 1)));
+    events.on_event(make_event(obs, 0, Action::Advance, Reason::PlannerStep,
+                               static_cast<double>(obs.waypoints_done + 1)));
     cmd.advance = true;
   } else {
-    events.on_event(event_at(obs, 0, Action::Complete, Reason::LastWaypoint, 0.0));
+    events.on_event(make_event(obs, 0, Action::Complete, Reason::LastWaypoint, 0.0));
     cmd.verdict = Verdict::Completed;
   }
 }
@@ -39,8 +26,8 @@ Command SqueezePolicy::tick(const Observation& obs, EventSink& events) {
   if (!squeezed_) {
     for (std::size_t f = 0; f < kFingerCount; ++f) {
       cmd.torque_delta_nm[f] = params_.squeeze_torque_nm - obs.torque_limit_nm[f];
-      events.on_event(event_at(obs, static_cast<int>(f) + 1, Action::Regulate, Reason::None,
-                               params_.squeeze_torque_nm));
+      events.on_event(make_event(obs, static_cast<int>(f) + 1, Action::Regulate, Reason::None,
+                                 params_.squeeze_torque_nm));
     }
     squeezed_ = true;
   }
@@ -79,8 +66,8 @@ Command PiPolicy::tick(const Observation& obs, EventSink& events) {
     previous_error_kpa_[f] = error;
     if (delta != 0.0) {
       cmd.torque_delta_nm[f] = delta;
-      events.on_event(event_at(obs, static_cast<int>(f) + 1, Action::Regulate,
-                               Reason::PressureError, limit + delta));
+      events.on_event(make_event(obs, static_cast<int>(f) + 1, Action::Regulate,
+                                 Reason::PressureError, limit + delta));
     }
   }
   previous_time_s_ = obs.time_s;
@@ -136,8 +123,8 @@ Command RebaselinePolicy::tick(const Observation& obs, EventSink& events) {
           std::max(next.finger[f].safety_kpa * ratio, next.contact_floor_kpa);
       next.finger[f].readjust_kpa =
           std::max(next.finger[f].readjust_kpa, next.finger[f].safety_kpa);
-      events.on_event(event_at(obs, static_cast<int>(f) + 1, Action::Rebaseline,
-                               Reason::CentreOfMassShift, ratio));
+      events.on_event(make_event(obs, static_cast<int>(f) + 1, Action::Rebaseline,
+                                 Reason::CentreOfMassShift, ratio));
     }
     if (threshold_error(next).empty()) current_ = next;
     paper_.retune(current_, obs);
@@ -158,8 +145,8 @@ Command RebaselinePolicy::tick(const Observation& obs, EventSink& events) {
           std::abs(c - last_centroid_[i]) > params_.centroid_shift_tactels &&
           cmd.torque_delta_nm[i] == 0.0) {
         cmd.torque_delta_nm[i] = current_.torque_increment_nm;
-        events.on_event(event_at(obs, f, Action::Readjust, Reason::CentreOfMassShift,
-                                 obs.torque_limit_nm[i] + current_.torque_increment_nm));
+        events.on_event(make_event(obs, f, Action::Readjust, Reason::CentreOfMassShift,
+                                   obs.torque_limit_nm[i] + current_.torque_increment_nm));
       }
       last_centroid_[i] = c;
     }

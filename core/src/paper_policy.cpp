@@ -33,20 +33,6 @@ void PaperPolicy::retune(const Thresholds& thresholds, const Observation& now) {
   phase_ = Phase::Checking;
 }
 
-Event PaperPolicy::make_event(const Observation& obs, int finger, Action a, Reason r,
-                              double value) const {
-  Event e;
-  e.time_s = obs.time_s;
-  e.seq = obs.seq;
-  e.waypoint = static_cast<std::uint32_t>(obs.waypoints_done);
-  e.finger = finger;
-  e.action = a;
-  e.reason = r;
-  e.pressures_kpa = obs.finger_max_kpa;
-  e.value = value;
-  return e;
-}
-
 Command PaperPolicy::tick(const Observation& obs, EventSink& events) {
   Command cmd;
   if (phase_ == Phase::Done) return cmd;
@@ -125,22 +111,14 @@ Command PaperPolicy::tick(const Observation& obs, EventSink& events) {
 
 Command OpenLoopPolicy::tick(const Observation& obs, EventSink& events) {
   Command cmd;
-  Event e;
-  e.time_s = obs.time_s;
-  e.seq = obs.seq;
-  e.waypoint = static_cast<std::uint32_t>(obs.waypoints_done);
-  e.pressures_kpa = obs.finger_max_kpa;
   if (obs.waypoints_done < obs.waypoint_count) {
-    e.action = Action::Advance;
-    e.reason = Reason::PlannerStep;
-    e.value = static_cast<double>(obs.waypoints_done + 1);
+    events.on_event(make_event(obs, 0, Action::Advance, Reason::PlannerStep,
+                               static_cast<double>(obs.waypoints_done + 1)));
     cmd.advance = true;
   } else {
-    e.action = Action::Complete;
-    e.reason = Reason::LastWaypoint;
+    events.on_event(make_event(obs, 0, Action::Complete, Reason::LastWaypoint, 0.0));
     cmd.verdict = Verdict::Completed;
   }
-  events.on_event(e);
   return cmd;
 }
 

@@ -41,7 +41,6 @@ class PaperPolicy final : public Policy {
 
  private:
   enum class Phase : std::uint8_t { Start, Checking, Done };
-  Event make_event(const Observation& obs, int finger, Action a, Reason r, double value) const;
 
   Thresholds thresholds_;
   PaperOptions options_;

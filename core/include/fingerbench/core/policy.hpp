@@ -34,6 +34,9 @@ struct Command {
   int stop_finger = 0;  // 1..3 for WeakContact / PressureChange
 };
 
+// The event a policy emits about finger (1..3, or 0) in the frame of `obs`.
+Event make_event(const Observation& obs, int finger, Action action, Reason reason, double value);
+
 class Policy {
  public:
   virtual ~Policy() = default;
