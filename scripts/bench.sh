@@ -4,14 +4,18 @@
 # renamed, so an interrupted run leaves no half-written result). The console shows the
 # aggregates (mean, median, stddev, cv); the JSON keeps every repetition.
 #
-#   scripts/bench.sh [--build DIR] [--out DIR] [--repetitions N] [--callgrind] [NAME...]
+#   scripts/bench.sh [--build DIR] [--out DIR] [--repetitions N] [--callgrind] [--loop-timing S]
+#                    [NAME...]
 #
 #   --build DIR      build folder (default: build); configure it with -DCMAKE_BUILD_TYPE=Release
 #   --out DIR        where the JSON files go (default: results/bench)
 #   --repetitions N  default 5
 #   --callgrind      also run one paper-cylinder trial under valgrind's callgrind and print the
 #                    instruction shares (Bullet stepping, planner, tactile model, rest), which do
-#                    not depend on the machine's load; the profile is kept as OUT/sim_trial.callgrind
+#                    not depend on the machine's load; the profile is kept as
+#                    BUILD/sim_trial.callgrind (callgrind_annotate --inclusive=yes FILE)
+#   --loop-timing S  also run `fingerbench loop-timing --backend sim --seconds S --json` (the 30 Hz
+#                    loop in real time) into OUT/loop_timing_sim.json
 #   NAME...          only these programs (e.g. sim_trial core_tick); default: all
 #
 # Compare two runs with results/tools/bench_ratio.py A.json B.json.
@@ -21,6 +25,7 @@ build="$root/build"
 out="$root/results/bench"
 repetitions=5
 callgrind=0
+loop_seconds=""
 names=()
 while [[ $# -gt 0 ]]; do
   case "$1" in
@@ -28,7 +33,8 @@ while [[ $# -gt 0 ]]; do
     --out) out="$2"; shift 2 ;;
     --repetitions) repetitions="$2"; shift 2 ;;
     --callgrind) callgrind=1; shift ;;
-    -h|--help) sed -n '2,17p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    --loop-timing) loop_seconds="$2"; shift 2 ;;
+    -h|--help) sed -n '2,21p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
     -*) echo "bench.sh: unknown option $1" >&2; exit 2 ;;
     *) names+=("$1"); shift ;;
   esac
@@ -64,10 +70,10 @@ done
 
 if [[ $callgrind -eq 1 ]]; then
   program="$bench_dir/bench_sim_trial"
-  profile="$out/sim_trial.callgrind"
+  profile="$build/sim_trial.callgrind"
   echo "== callgrind: one paper-cylinder trial (slow: about 50x)"
   valgrind --tool=callgrind --callgrind-out-file="$profile.tmp" "$program" \
-    --benchmark_filter='BM_PaperCylinderTrial' >/dev/null 2>"$out/.callgrind.log"
+    --benchmark_filter='BM_PaperCylinderTrial' >/dev/null 2>"$profile.log"
   mv "$profile.tmp" "$profile"
   # Inclusive instruction counts that split a trial without overlap: Bullet's stepSimulation,
   # the tactile model (SimHand::sample), the rest of the stepping (Scene::step_until minus those:
@@ -89,4 +95,20 @@ if [[ $callgrind -eq 1 ]]; then
              100 * plan / trial
       printf "framework overhead (trial - Bullet) / Bullet = %.1f %%\n", 100 * (trial - bullet) / bullet
     }'
+fi
+
+if [[ -n "$loop_seconds" ]]; then
+  echo "== fingerbench loop-timing --backend sim --seconds $loop_seconds (real time)"
+  tmp="$out/.loop_timing_sim.json.tmp"
+  "$build/bench/fingerbench" loop-timing --backend sim --seconds "$loop_seconds" --json >"$tmp"
+  mv "$tmp" "$out/loop_timing_sim.json"
+  /usr/bin/python3 - "$out/loop_timing_sim.json" <<'PY'
+import json, sys
+j = json.load(open(sys.argv[1]))
+print(f"{j['cycles']} cycles at {j['rate_hz']} Hz in {j['trials']} trial(s), "
+      f"deadline misses {j['deadline_misses']}, tasks {j['tasks']}")
+print(f"{'us':14s} {'p50':>10s} {'p99':>10s} {'p99.9':>10s} {'max':>10s}")
+for name, p in j["timing"].items():
+    print(f"{name[:-3]:14s} {p['p50']:10.1f} {p['p99']:10.1f} {p['p99.9']:10.1f} {p['max']:10.1f}")
+PY
 fi

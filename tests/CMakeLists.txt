@@ -9,6 +9,10 @@ foreach(module core io objects sim hw bench)
     target_compile_definitions(test_${module} PRIVATE
       FINGERBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
       FINGERBENCH_BINARY_DIR="${PROJECT_BINARY_DIR}")
+    # Some tests drive the fingerbench executable end to end.
+    if(module MATCHES "^(io|sim|hw|bench)$")
+      add_dependencies(test_${module} fingerbench)
+    endif()
     gtest_discover_tests(test_${module} WORKING_DIRECTORY ${PROJECT_BINARY_DIR}
                          PROPERTIES LABELS ${module} DISCOVERY_TIMEOUT 60)
   endif()

@@ -1,8 +1,8 @@
 // The sweep machinery's targets (issue 4, item 9), with a fake trial that burns a fixed amount of
 // CPU instead of physics:
-//   BM_SweepThroughput/jobs:J  trials per second with J worker threads (target: J=2 >= 1.8x J=1)
-//                              and db_write_share, the fraction of the sweep's wall time spent in
-//                              database writes (target <= 2 %)
+//   BM_SweepThroughput/jobs:J  trials per second with J worker threads (target: J=2 >= 1.8x J=1),
+//                              db_write_share_pct, the share of the sweep's wall time spent in
+//                              database writes (target <= 2 %), and worker_busy_pct (see below)
 //   BM_WriteTrial/series:S     cost of committing one trial (with and without a 30 Hz series)
 //   BM_Report10k               `fingerbench report` tables over 10 000 trials (target: the whole
 //                              report, plots included, < 30 s; plots: see --with-plots below)
@@ -11,6 +11,7 @@
 #include <benchmark/benchmark.h>
 #include <unistd.h>
 
+#include <chrono>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -57,9 +58,13 @@ void BM_SweepThroughput(benchmark::State& state) {
   const int jobs = static_cast<int>(state.range(0));
   const auto sweep = write_sweep("throughput", kTrialsPerSweep / 8, 2, false);
   const fb::TrialFunction trial = [](const fingerbench::sim::TrialRequest& r) {
-    return fb::fake_trial(r, {.burn_iterations = kBurnIterations});
+    const auto start = std::chrono::steady_clock::now();
+    auto result = fb::fake_trial(r, {.burn_iterations = kBurnIterations});
+    result.wall_time_s =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    return result;
   };
-  double wall = 0.0, db = 0.0;
+  double wall = 0.0, db = 0.0, busy = 0.0;
   std::size_t trials = 0;
   for (auto _ : state) {
     fb::SweepJob job;
@@ -71,12 +76,17 @@ void BM_SweepThroughput(benchmark::State& state) {
     wall += result.stats.wall_s;
     db += result.stats.db_write_s;
     trials += result.stats.ran;
+    busy += result.stats.trial_wall_s;
     state.SetIterationTime(result.stats.wall_s);
     remove_db(job.out);
   }
   state.SetItemsProcessed(static_cast<std::int64_t>(trials));
   state.counters["trials_per_s"] = static_cast<double>(trials) / wall;
   state.counters["db_write_share_pct"] = 100.0 * db / wall;
+  // Time the workers spent inside trials over wall x jobs: ~100 % means the engine never keeps a
+  // worker waiting, so throughput scales with the cores actually available (on a loaded machine
+  // trials_per_s cannot show that; this can).
+  state.counters["worker_busy_pct"] = 100.0 * busy / (wall * jobs);
 }
 BENCHMARK(BM_SweepThroughput)
     ->ArgName("jobs")

@@ -28,7 +28,8 @@ std::string series_csv(const sim::TrialResult& r) {
   std::ostringstream out;
   out << std::setprecision(10);
   out << "time_s,phase,F1,F2,F3,SPREAD,p1_kpa,p2_kpa,p3_kpa,x_m,y_m,z_m,qw,qx,qy,qz,"
-         "target1,target2,target3,prox1_n,prox2_n,prox3_n,dist1_n,dist2_n,dist3_n,tau1_nm,tau2_nm,tau3_nm,events\n";
+         "target1,target2,target3,prox1_n,prox2_n,prox3_n,dist1_n,dist2_n,dist3_n,tau1_nm,tau2_nm,"
+         "tau3_nm,events\n";
   std::size_t e = 0;
   for (std::size_t i = 0; i < r.series.size(); ++i) {
     const sim::SeriesSample& s = r.series[i];

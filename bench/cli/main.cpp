@@ -29,8 +29,11 @@ constexpr Subcommand kSubcommands[] = {
     {"merge", "combine the shard databases of one sweep", run_merge},
     {"export", "export a results database as CSV (pandas, R)", run_export},
     {"report", "write report.md/.html with rates, intervals and plots of a database", run_report},
+    {"learn", "learn an object's safety and readjustment thresholds in simulation", run_learn},
     {"loop-timing", "time the 30 Hz loop in real time (sim or hw): jitter, latency, misses",
      run_loop_timing},
+    {"hand-emu", "emulate the BH8-280's pucks on SocketCAN, driven by the simulated hand",
+     run_hand_emu},
 };
 
 void print_help(std::ostream& out) {

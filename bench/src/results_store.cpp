@@ -1,5 +1,6 @@
 #include "fingerbench/bench/results_store.hpp"
 
+#include <sqlite3.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -56,7 +57,8 @@ CREATE TABLE trials (
   sim_time_s REAL,
   wall_time_s REAL,
   physics_wall_s REAL,
-  params_json TEXT NOT NULL
+  params_json TEXT NOT NULL,
+  error TEXT
 );
 CREATE TABLE trial_params (
   trial_index INTEGER NOT NULL REFERENCES trials(trial_index),
@@ -107,6 +109,29 @@ std::string meta_value(const Database& db, const std::string& key) {
   return q.text(0);
 }
 
+// The columns from stop_finger to physics_wall_s: NULL for a trial that threw.
+constexpr int kResultColumns = 1 + 2 + 4 * core::kFingerCount + 3;
+
+// The override's value, or "" when the request does not set it (an errored trial's object and
+// policy columns; the simulator would have named the scenario's defaults).
+std::string value_of(const PlannedTrial& p, const std::string& key) {
+  for (const auto& [k, v] : p.request.overrides) {
+    if (k == key) return v;
+  }
+  return {};
+}
+
+void insert_params(const PlannedTrial& p, const std::set<std::string>& swept, Statement& param) {
+  for (const auto& [key, value] : p.request.overrides) {
+    RowBinder(param)
+        .add(static_cast<std::int64_t>(p.index))
+        .add(std::string_view(key))
+        .add(std::string_view(value))
+        .add(static_cast<std::int64_t>(swept.count(key)));
+    param.run();
+  }
+}
+
 void insert_trial(std::int64_t experiment_id, const TrialRecord& t,
                   const std::set<std::string>& swept, Statement& trial, Statement& param,
                   Statement& series, Statement& event) {
@@ -114,6 +139,18 @@ void insert_trial(std::int64_t experiment_id, const TrialRecord& t,
   const auto& r = t.result;
   const auto& m = r.metrics;
   const auto index = static_cast<std::int64_t>(p.index);
+  if (!t.error.empty()) {  // identity and parameters, no results
+    RowBinder row(trial);
+    row.add(index).add(std::string_view(p.id)).add(experiment_id);
+    row.add(std::string_view(p.request.scenario)).add(std::string_view(value_of(p, "object")));
+    row.add(std::string_view(value_of(p, "policy"))).add(static_cast<std::int64_t>(p.request.seed));
+    row.add(std::string_view("error"));
+    for (int i = 0; i < kResultColumns; ++i) row.null();
+    row.add(std::string_view("{}")).add(std::string_view(t.error));
+    trial.run();
+    insert_params(p, swept, param);
+    return;
+  }
   RowBinder row(trial);
   row.add(index).add(std::string_view(p.id)).add(experiment_id);
   row.add(std::string_view(r.scenario.empty() ? p.request.scenario : r.scenario));
@@ -131,17 +168,9 @@ void insert_trial(std::int64_t experiment_id, const TrialRecord& t,
   for (const double v : m.min_pressure_kpa) row.add(v);
   for (const double v : m.max_pressure_kpa) row.add(v);
   row.add(r.sim_time_s).add(r.wall_time_s).add(r.physics_wall_s);
-  row.add(std::string_view(r.params.is_null() ? std::string("{}") : r.params.dump()));
+  row.add(std::string_view(r.params.is_null() ? std::string("{}") : r.params.dump())).null();
   trial.run();
-
-  for (const auto& [key, value] : p.request.overrides) {
-    RowBinder(param)
-        .add(index)
-        .add(std::string_view(key))
-        .add(std::string_view(value))
-        .add(static_cast<std::int64_t>(swept.count(key)));
-    param.run();
-  }
+  insert_params(p, swept, param);
   std::int64_t n = 0;
   for (const auto& s : r.series) {
     RowBinder sample(series);
@@ -279,6 +308,20 @@ void ResultsStore::end_experiment(std::int64_t experiment_id, const std::string&
   q.run();
 }
 
+std::int64_t ResultsStore::delete_error_trials() {
+  Transaction tx(db_);
+  db_.exec(
+      "DELETE FROM trial_params WHERE trial_index IN (SELECT trial_index FROM trials WHERE "
+      "outcome = 'error'); DELETE FROM trials WHERE outcome = 'error';");
+  const auto n = sqlite3_changes64(db_.handle());
+  tx.commit();
+  return n;
+}
+
+void ResultsStore::close_abandoned_experiments() {
+  db_.exec("UPDATE experiments SET status = 'killed' WHERE status = 'running'");
+}
+
 std::unordered_set<std::string> ResultsStore::stored_trial_ids() const {
   std::unordered_set<std::string> ids;
   Statement q(db_, "SELECT trial_id FROM trials");
@@ -299,7 +342,7 @@ void ResultsStore::write_trials(std::int64_t experiment_id, std::span<const Tria
   Transaction tx(db_);
   Statement trial(db_,
                   "INSERT INTO trials VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, "
-                  "?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
+                  "?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
   Statement param(db_, "INSERT INTO trial_params(trial_index, key, value, swept) VALUES (?,?,?,?)");
   Statement series(db_, "INSERT INTO trial_series VALUES (?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?)");
   Statement event(db_, "INSERT INTO trial_events VALUES (?,?,?,?,?,?,?,?,?,?,?,?)");

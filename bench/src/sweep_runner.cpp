@@ -40,8 +40,12 @@ struct Handoff {
 class WorkerPool {
  public:
   WorkerPool(const std::vector<const PlannedTrial*>& pending, const TrialFunction& trial,
-             Handoff& handoff, const std::atomic<bool>* cancel, int jobs)
-      : pending_(pending), trial_(trial), handoff_(handoff), cancel_(cancel) {
+             Handoff& handoff, const RunOptions& options, int jobs)
+      : pending_(pending),
+        trial_(trial),
+        handoff_(handoff),
+        cancel_(options.cancel),
+        stop_on_error_(options.stop_on_error) {
     handoff_.running_workers = jobs;
     for (int i = 0; i < jobs; ++i) threads_.emplace_back([this] { work(); });
   }
@@ -62,10 +66,25 @@ class WorkerPool {
       const std::size_t i = next_.fetch_add(1);
       if (i >= pending_.size()) break;
       try {
-        TrialRecord record{pending_[i], trial_(pending_[i]->request)};
+        TrialRecord record{pending_[i], trial_(pending_[i]->request), {}};
         const std::lock_guard lock(handoff_.mutex);
         handoff_.ready.push_back(std::move(record));
         handoff_.ready_or_idle.notify_one();
+      } catch (const std::exception& e) {
+        if (!stop_on_error_) {
+          TrialRecord record{pending_[i], {}, e.what()};
+          const std::lock_guard lock(handoff_.mutex);
+          handoff_.ready.push_back(std::move(record));
+          handoff_.ready_or_idle.notify_one();
+          continue;
+        }
+        const std::lock_guard lock(handoff_.mutex);
+        if (!handoff_.error) {
+          handoff_.error = std::current_exception();
+          handoff_.error_trial = describe(*pending_[i]);
+        }
+        stop_.store(true);
+        break;
       } catch (...) {
         const std::lock_guard lock(handoff_.mutex);
         if (!handoff_.error) {
@@ -85,6 +104,7 @@ class WorkerPool {
   const TrialFunction& trial_;
   Handoff& handoff_;
   const std::atomic<bool>* cancel_;
+  bool stop_on_error_;
   std::atomic<std::size_t> next_{0};
   std::atomic<bool> stop_{false};
   std::vector<std::thread> threads_;
@@ -118,7 +138,7 @@ RunStats run_trials(const SweepPlan& plan, const TrialFunction& trial, ResultsSt
   {
     const int jobs = static_cast<int>(std::min<std::size_t>(
         static_cast<std::size_t>(options.jobs), std::max<std::size_t>(pending.size(), 1)));
-    WorkerPool pool(pending, trial, handoff, options.cancel, jobs);
+    WorkerPool pool(pending, trial, handoff, options, jobs);
     for (;;) {
       std::vector<TrialRecord> batch;
       bool workers_done = false;
@@ -140,7 +160,11 @@ RunStats run_trials(const SweepPlan& plan, const TrialFunction& trial, ResultsSt
         }
         stats.db_write_s += seconds_since(write_start);
         stats.ran += batch.size();
-        for (const auto& r : batch) stats.trial_wall_s += r.result.wall_time_s;
+        for (const auto& r : batch) {
+          stats.trial_wall_s += r.result.wall_time_s;
+          if (r.error.empty()) continue;
+          if (stats.errors++ == 0) stats.first_error = describe(*r.planned) + ": " + r.error;
+        }
       }
       if (progress) progress->update(stats.ran, seconds_since(start));
       if (workers_done) break;
@@ -165,9 +189,13 @@ SweepJobResult execute_sweep(const SweepJob& job, const TrialFunction& trial,
   if (job.run.jobs < 1) throw std::invalid_argument("--jobs must be >= 1");
   const auto loaded = load_sweep(job.sweep_file, job.sets, validate);
   const auto identity = identity_of(loaded.plan);
-  auto store = job.resume && std::filesystem::exists(job.out)
-                   ? ResultsStore::open(job.out, &identity)
-                   : ResultsStore::create(job.out, identity);
+  const bool resuming = job.resume && std::filesystem::exists(job.out);
+  auto store =
+      resuming ? ResultsStore::open(job.out, &identity) : ResultsStore::create(job.out, identity);
+  if (resuming) {
+    store.close_abandoned_experiments();
+    store.delete_error_trials();
+  }
 
   ExperimentRecord record;
   record.sweep_file = job.sweep_file.string();

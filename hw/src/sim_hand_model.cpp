@@ -1,5 +1,6 @@
 #include "fingerbench/hw/sim_hand_model.hpp"
 
+#include <algorithm>
 #include <stdexcept>
 #include <string>
 
@@ -32,6 +33,8 @@ SimHandModel::SimHandModel(sim::Scene& scene, sim::SimHand& hand, const SimHandM
   if (config.ipnm <= 0)
     throw std::invalid_argument("SimHandModelConfig.ipnm = " + std::to_string(config.ipnm) +
                                 ": must be > 0");
+  if (config.max_steps_per_advance < 1)
+    throw std::invalid_argument("SimHandModelConfig.max_steps_per_advance must be >= 1");
   targets_ = scene.hand().commanded_counts();
   modes_.fill(0);
 }
@@ -43,7 +46,8 @@ void SimHandModel::set_time_source(std::function<double()> time_source) {
 void SimHandModel::advance() {
   if (!time_source_) return;
   const double t = time_source_();
-  if (t > scene_.time_s()) scene_.step_until(t);
+  for (int n = 0; n < config_.max_steps_per_advance && scene_.time_s() < t; ++n) scene_.step();
+  lag_s_ = std::max(0.0, t - scene_.time_s());
 }
 
 void SimHandModel::check_motor(int motor) {
@@ -71,14 +75,12 @@ void SimHandModel::pad_pressures_kpa(int motor, std::span<double, kCellsPerPad> 
 
 void SimHandModel::command_position(int motor, std::int32_t counts) {
   check_motor(motor);
-  advance();
   targets_[static_cast<std::size_t>(motor)] = counts;
   hand_.command_positions(targets_);
 }
 
 void SimHandModel::set_torque_limit_mt(int motor, std::int32_t mt) {
   check_motor(motor);
-  advance();
   // The spread's torque is not a grasp parameter in the simulator (fixed spread drive torque).
   if (motor == 3) return;
   hand_.set_torque_limit(motor + 1, mt_to_nm(mt < 0 ? 0 : mt));
@@ -86,7 +88,6 @@ void SimHandModel::set_torque_limit_mt(int motor, std::int32_t mt) {
 
 void SimHandModel::set_mode(int motor, int mode) {
   check_motor(motor);
-  advance();
   // IDLE: the worm drive holds the fingers where they are, the squeeze included; PID: holds the
   // present targets. Both keep the simulated drive's targets and limits as they are.
   modes_[static_cast<std::size_t>(motor)] = mode;

@@ -4,10 +4,10 @@
     results/tools/bench_ratio.py BEFORE.json AFTER.json [--metric cpu_time|real_time|COUNTER]
 
 For every benchmark name present in both files it prints the median of A, the median of B and
-B/A (below 1: B is faster, for times). The median is taken over the repetitions' iteration rows;
-a file written with --benchmark_report_aggregates_only has only aggregates, and then its
-"median" aggregate is used. Times are converted to the unit of A's first row. Names found in one
-file only are listed after the table. Exit status 2 on unreadable input.
+B/A (below 1: B is faster, for times), each benchmark in its own time unit. The median is taken
+over the repetitions' iteration rows; a file written with --benchmark_report_aggregates_only has
+only aggregates, and then its "median" aggregate is used. Names found in one file only are listed
+after the table. Exit status 2 on unreadable input.
 """
 import argparse
 import json
@@ -64,11 +64,12 @@ def medians(rows, metric):
     return out
 
 
-def unit_of(rows):
+def units(rows):
+    """{benchmark name: time unit of its rows} (each benchmark keeps its own unit)."""
+    out = {}
     for row in rows:
-        if "time_unit" in row:
-            return row["time_unit"]
-    return "ns"
+        out.setdefault(row.get("run_name", row.get("name")), row.get("time_unit", "ns"))
+    return out
 
 
 def main():
@@ -80,19 +81,17 @@ def main():
     args = p.parse_args()
     rows_a, rows_b = load(args.a), load(args.b)
     ma, mb = medians(rows_a, args.metric), medians(rows_b, args.metric)
-    scale, unit = 1.0, ""
-    if args.metric in TIME_METRICS:
-        unit = unit_of(rows_a)
-        scale = NS_PER_UNIT.get(unit, 1.0)
+    time_metric = args.metric in TIME_METRICS
+    unit_by_name = units(rows_a)
     common = [n for n in ma if n in mb]
     width = max([len("benchmark")] + [len(n) for n in common])
-    head_a = f"A {args.metric}" + (f" ({unit})" if unit else "")
-    head_b = f"B {args.metric}" + (f" ({unit})" if unit else "")
-    print(f"{'benchmark':<{width}}  {head_a:>18}  {head_b:>18}  {'B/A':>7}")
+    print(f"{'benchmark':<{width}}  {'A ' + args.metric:>18}  {'B ' + args.metric:>18}  {'B/A':>7}")
     for name in common:
+        unit = unit_by_name.get(name, "ns") if time_metric else ""
+        scale = NS_PER_UNIT.get(unit, 1.0) if time_metric else 1.0
         a, b = ma[name] / scale, mb[name] / scale
         ratio = f"{b / a:7.3f}" if a != 0 else "    inf"
-        print(f"{name:<{width}}  {a:18.4g}  {b:18.4g}  {ratio}")
+        print(f"{name:<{width}}  {a:15.4g} {unit:<2}  {b:15.4g} {unit:<2}  {ratio}")
     only_a = [n for n in ma if n not in mb]
     only_b = [n for n in mb if n not in ma]
     if only_a:

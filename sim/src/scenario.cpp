@@ -5,6 +5,7 @@
 #include <cstdlib>
 #include <numbers>
 
+#include "fingerbench/core/policy_registry.hpp"
 #include "fingerbench/io/config.hpp"
 #include "fingerbench/objects/catalogue.hpp"
 
@@ -127,6 +128,15 @@ Scenario load_scenario(const std::string& name_or_path, std::span<const std::str
     }
   }
   s.policy = root.string("policy", "paper");
+  {
+    std::vector<std::string_view> known;
+    for (const core::PolicyInfo& p : core::policy_catalogue()) known.push_back(p.name);
+    if (std::find(known.begin(), known.end(), s.policy) == known.end()) {
+      std::string list;
+      for (std::string_view n : known) list += (list.empty() ? "" : ", ") + std::string(n);
+      root.get("policy").fail("unknown policy '" + s.policy + "' (known: " + list + ")");
+    }
+  }
   s.thresholds = read_thresholds(root.mapping("thresholds"));
   s.policy_params = read_policy_params(root.optional_mapping("policy_params"));
 
@@ -178,6 +188,8 @@ Scenario load_scenario(const std::string& name_or_path, std::span<const std::str
     s.planner_errors.noise_counts = planner->non_negative("noise_counts", 0.0);
     s.planner_errors.size_error = planner->number("size_error", 0.0, {-0.5, 0.5});
     s.planner_squeeze_m = planner->non_negative("squeeze_mm", 0.0) * 1e-3;
+    static constexpr std::string_view kReferences[] = {"measured", "nominal"};
+    s.plan_from_measured_pose = planner->choice("reference", kReferences, 0) == 0;
   }
   if (const auto sensor = root.optional_mapping("sensor")) {
     s.sensor.noise_std_kpa = sensor->non_negative("noise_std_kpa", 0.0);
@@ -298,7 +310,8 @@ nlohmann::json scenario_params_json(const Scenario& s) {
   j["planner"] = {{"bias_counts", s.planner_errors.bias_counts},
                   {"noise_counts", s.planner_errors.noise_counts},
                   {"size_error", s.planner_errors.size_error},
-                  {"squeeze_m", s.planner_squeeze_m}};
+                  {"squeeze_m", s.planner_squeeze_m},
+                  {"reference", s.plan_from_measured_pose ? "measured" : "nominal"}};
   j["sensor"] = {{"noise_std_kpa", s.sensor.noise_std_kpa},
                  {"drift_kpa_per_sqrt_s", s.sensor.drift_kpa_per_sqrt_s},
                  {"dead_fraction", s.sensor.dead_fraction},

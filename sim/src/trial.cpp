@@ -224,18 +224,23 @@ TrialResult run_trial(const TrialRequest& request) {
   clock.sleep_until(scene.time_s() + s.grasp.close_time_s + s.grasp.settle_time_s);
 
   // 2. Lift with the arm.
+  const double start_z = scene.object_pose().translation().z();
   recorder.set_phase("lift");
   scene.hand().move_wrist_by(Eigen::Vector3d(0.0, 0.0, s.lift.height_m), s.lift.speed_m_s);
   while (scene.hand().wrist_moving() && scene.time_s() < 60.0)
     clock.sleep_until(scene.time_s() + 0.05);
   clock.sleep_until(scene.time_s() + s.lift.settle_time_s);
   const double lifted_z = scene.object_pose().translation().z();
+  // An object that did not follow the hand up (left on the table) was never held.
+  const bool left_behind = lifted_z - start_z < 0.5 * s.lift.height_m;
   if (s.grasp.hold_torque_nm > 0.0) hold_grasp(hand, scene, s.grasp.hold_torque_nm, target);
 
   // 3. Plan from the grasp as it is: the commanded counts and the object's measured pose.
   Grasp grasp;
   grasp.counts = target;
-  grasp.object_pose = scene.hand().palm_pose().inverse() * scene.object_pose();
+  grasp.object_pose = s.plan_from_measured_pose
+                          ? scene.hand().palm_pose().inverse() * scene.object_pose()
+                          : setup.object_pose;
   const auto plan_start = std::chrono::steady_clock::now();
   const Plan plan = plan_path(s.object, grasp, setup.path, planner_options, s.planner_errors);
   planner_wall_s +=
@@ -263,7 +268,7 @@ TrialResult run_trial(const TrialRequest& request) {
   TaskPhase phase{scene, hand, *policy, trajectory, recorder, task_config, held_after_tick};
   const TaskPhaseResult task =
       request.task_driver ? request.task_driver(phase) : run_task_phase_simulated(phase);
-  bool dropped = task.dropped;
+  bool dropped = task.dropped || left_behind;
   const double task_end_s = scene.time_s();
   const core::TaskOutcome& outcome = task.outcome;
 
@@ -299,10 +304,10 @@ TrialResult run_trial(const TrialRequest& request) {
     }
     r.stop_finger = outcome.finger;
   }
-  const std::size_t done = std::min(
-      static_cast<std::size_t>(std::floor(static_cast<double>(outcome.waypoints_done) *
-                                          planned_steps / executed_steps)),
-      plan.waypoints.size() - 1);
+  const std::size_t done =
+      std::min(static_cast<std::size_t>(std::floor(static_cast<double>(outcome.waypoints_done) *
+                                                   planned_steps / executed_steps)),
+               plan.waypoints.size() - 1);
   const Eigen::Isometry3d object_in_palm = scene.hand().palm_pose().inverse() * scene.object_pose();
   // The goal is the end of the desired path, even when the planner could not reach it.
   const Eigen::Vector3d goal = grasp.object_pose.translation() + setup.path.translation_m;

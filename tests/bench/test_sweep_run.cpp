@@ -244,6 +244,8 @@ TEST_F(SweepRun, KilledProcessLosesNoCommittedTrial) {
   const auto r = run(resume);
   EXPECT_EQ(r.stats.already_stored, static_cast<std::size_t>(survived));
   EXPECT_EQ(contents(out), contents(dir_ / "full.sqlite"));
+  EXPECT_EQ(count(out, "SELECT count(*) FROM experiments WHERE status = 'killed'"), 1);
+  EXPECT_EQ(count(out, "SELECT count(*) FROM experiments WHERE status = 'completed'"), 1);
 }
 
 TEST_F(SweepRun, ShardsMergedEqualTheUnshardedSweep) {

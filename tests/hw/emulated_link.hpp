@@ -6,6 +6,7 @@
 // transport, and nothing here waits longer than a bound.
 #include <sys/socket.h>
 
+#include <algorithm>
 #include <chrono>
 #include <memory>
 #include <optional>
@@ -72,9 +73,19 @@ class EmulatedLink {
       if (ok) ++sent;
       return ok;
     }
+    // While the emulator holds delayed frames, waits in short slices so that they leave on time.
     RecvStatus receive(CanFrame& out, std::chrono::microseconds timeout) override {
-      link_.settle();
-      return link_.host_->receive(out, timeout);
+      using Clock = std::chrono::steady_clock;
+      const auto deadline = Clock::now() + timeout;
+      for (;;) {
+        link_.settle();
+        auto wait = std::chrono::duration_cast<std::chrono::microseconds>(deadline - Clock::now());
+        if (wait.count() < 0) wait = std::chrono::microseconds(0);
+        if (link_.emulator_.frames_held() > 0)
+          wait = std::min(wait, std::chrono::microseconds(500));
+        const RecvStatus s = link_.host_->receive(out, wait);
+        if (s != RecvStatus::Timeout || Clock::now() >= deadline) return s;
+      }
     }
     void set_filters(std::span<const CanFilter> f) override { link_.host_->set_filters(f); }
     BusState state() const override { return link_.host_->state(); }

@@ -88,9 +88,10 @@ HwTrial run_trial_on_hw(sim::TrialRequest request, Link link, const std::string&
   return seen;
 }
 
-sim::TrialRequest paper_sphere(std::vector<std::pair<std::string, std::string>> extra = {}) {
+sim::TrialRequest scenario_request(const std::string& scenario,
+                                   std::vector<std::pair<std::string, std::string>> extra = {}) {
   sim::TrialRequest r;
-  r.scenario = "paper-sphere";
+  r.scenario = scenario;
   // The real hand's own pads: 3 fingertips and the palm, 24 cells each.
   r.overrides = {{"hand.tactile_layout", "bh8-280"}};
   for (auto& kv : extra) r.overrides.push_back(std::move(kv));
@@ -98,34 +99,75 @@ sim::TrialRequest paper_sphere(std::vector<std::pair<std::string, std::string>> 
   return r;
 }
 
-void expect_same_ending(const HwTrial& hw, const sim::TrialResult& sim_trial) {
-  EXPECT_EQ(sim::to_string(hw.trial.outcome), std::string(sim::to_string(sim_trial.outcome)));
-  EXPECT_EQ(hw.trial.stop_finger, sim_trial.stop_finger);
-  EXPECT_NE(hw.task.end, core::TaskEnd::Fault)
-      << core::to_string(hw.task.fault.fault) << " motor " << hw.task.fault.motor;
-  // The task really ran on the bus: one read per tick (plus the initial one), every pad complete.
-  EXPECT_EQ(hw.counters.cycles, hw.task.ticks + 1);
+sim::TrialRequest paper_sphere(std::vector<std::pair<std::string, std::string>> extra = {}) {
+  return scenario_request("paper-sphere", std::move(extra));
+}
+
+// The simulator's own trial, its task outcome captured on the way.
+struct SimTrial {
+  sim::TrialResult trial;
+  core::TaskOutcome task;
+};
+SimTrial run_reference(sim::TrialRequest request) {
+  SimTrial ref;
+  request.task_driver = [&](sim::TaskPhase& phase) {
+    const sim::TaskPhaseResult r = sim::run_task_phase_simulated(phase);
+    ref.task = r.outcome;
+    return r;
+  };
+  ref.trial = sim::run_trial(request);
+  return ref;
+}
+
+void expect_same_ending(const HwTrial& hw, const SimTrial& ref) {
+  EXPECT_EQ(sim::to_string(hw.trial.outcome), std::string(sim::to_string(ref.trial.outcome)));
+  EXPECT_EQ(hw.trial.stop_finger, ref.trial.stop_finger);
+  // The task loop ended the same way (a fault, e.g. a torque over the ceiling, included).
+  EXPECT_EQ(core::to_string(hw.task.end), std::string(core::to_string(ref.task.end)));
+  EXPECT_EQ(hw.task.fault.fault, ref.task.fault.fault)
+      << core::to_string(hw.task.fault.fault) << " vs " << core::to_string(ref.task.fault.fault);
+  EXPECT_EQ(hw.task.waypoints_done, ref.task.waypoints_done);
+  EXPECT_EQ(hw.task.readjustments, ref.task.readjustments);
+  // The task really ran on the bus: one read per tick, the initial one and that of a tick that
+  // ended the task before acting; every pad complete, nothing late or undecodable.
+  EXPECT_GE(hw.counters.cycles, hw.task.ticks + 1);
+  EXPECT_LE(hw.counters.cycles, hw.task.ticks + 2);
   EXPECT_EQ(hw.counters.tactile_frames, 20 * hw.counters.cycles);
   EXPECT_EQ(hw.counters.decode_errors, 0u);
   EXPECT_EQ(hw.counters.late_frames, 0u);
   EXPECT_GT(hw.emulator_frames, 3 * hw.counters.cycles);
-  // Both ran the planner's trajectory the same distance.
-  EXPECT_EQ(hw.trial.params["plan"]["waypoints_executed"],
-            sim_trial.params["plan"]["waypoints_executed"]);
 }
 
 TEST(HwEndToEnd, PaperSphereOverLoopbackEndsAsTheSimulator) {
-  const sim::TrialResult reference = sim::run_trial(paper_sphere());
+  const SimTrial reference = run_reference(paper_sphere());
   const HwTrial hw = run_trial_on_hw(paper_sphere(), Link::Loopback);
   expect_same_ending(hw, reference);
-  // Torque increments reached the simulated fingers through SET MT and the squeezed targets.
-  EXPECT_EQ(hw.trial.metrics.readjustments, reference.metrics.readjustments);
 }
+
+// The other paper scenarios, whose tasks run longer and readjust: the torque increments (SET MT
+// and the squeezed targets) must mean the same on both sides for the trials to stay together.
+class HwEndToEndScenarios : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(HwEndToEndScenarios, OverLoopbackEndsAsTheSimulator) {
+  const sim::TrialRequest request = scenario_request(GetParam());
+  const SimTrial reference = run_reference(request);
+  const HwTrial hw = run_trial_on_hw(request, Link::Loopback);
+  expect_same_ending(hw, reference);
+}
+
+INSTANTIATE_TEST_SUITE_P(Paper, HwEndToEndScenarios,
+                         ::testing::Values("paper-box", "paper-cylinder"),
+                         [](const auto& scenario_info) {
+                           std::string n = scenario_info.param;
+                           for (char& ch : n)
+                             if (ch == '-') ch = '_';
+                           return n;
+                         });
 
 TEST(HwEndToEnd, PaperSphereOverSocketpairEndsAsTheSimulator) {
   // A shorter task (the same translation in fewer frames) keeps this second run quick.
   const auto request = paper_sphere({{"path.steps", "200"}});
-  const sim::TrialResult reference = sim::run_trial(request);
+  const SimTrial reference = run_reference(request);
   const HwTrial hw = run_trial_on_hw(request, Link::SocketPair);
   expect_same_ending(hw, reference);
 }
@@ -155,7 +197,7 @@ TEST(KernelCan, PaperSphereOverKernelCanEndsAsTheSimulator) {
     GTEST_SKIP() << "FINGERBENCH_KERNEL_CAN_IFACE not set (run scripts/qemu-can/run.sh)";
   const char* steps = std::getenv("FINGERBENCH_KERNEL_CAN_STEPS");
   const auto request = paper_sphere({{"path.steps", steps != nullptr ? steps : "120"}});
-  const sim::TrialResult reference = sim::run_trial(request);
+  const SimTrial reference = run_reference(request);
   const HwTrial hw = run_trial_on_hw(request, Link::Kernel, iface);
   expect_same_ending(hw, reference);
 }

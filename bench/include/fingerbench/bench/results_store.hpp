@@ -40,6 +40,7 @@ struct ExperimentRecord {
 struct TrialRecord {
   const PlannedTrial* planned = nullptr;
   sim::TrialResult result;
+  std::string error;  // non-empty: the trial threw this; stored with outcome "error", no metrics
 };
 
 class ResultsStore {
@@ -56,6 +57,11 @@ class ResultsStore {
   std::int64_t begin_experiment(const ExperimentRecord& record);
   // status: "completed", "interrupted" or "failed".
   void end_experiment(std::int64_t experiment_id, const std::string& status);
+  // Marks runs that never ended (the process was killed) as "killed"; called on --resume, when
+  // no other process may be writing the database.
+  void close_abandoned_experiments();
+  // Deletes the trials stored with outcome "error", so that --resume runs them again.
+  std::int64_t delete_error_trials();
   // Ids of the trials already stored (what --resume skips).
   std::unordered_set<std::string> stored_trial_ids() const;
   std::int64_t trial_count() const;

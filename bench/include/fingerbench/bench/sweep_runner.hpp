@@ -27,12 +27,17 @@ struct RunOptions {
   std::ostream* progress = nullptr;           // none when null
   bool live_progress = false;                 // '\r' updates (a terminal) vs one line per 10 %
   const std::atomic<bool>* cancel = nullptr;  // set (e.g. by SIGINT): stop taking new trials
+  // A trial that throws: false = store it with outcome "error" and its message, and go on
+  // (a configuration the planner cannot grasp is a result too); true = stop the sweep.
+  bool stop_on_error = false;
 };
 
 struct RunStats {
   std::size_t in_shard = 0;        // trials of the plan in this shard
   std::size_t already_stored = 0;  // skipped: their id was in the database
-  std::size_t ran = 0;             // run and committed now
+  std::size_t ran = 0;             // run and committed now (errors included)
+  std::size_t errors = 0;          // of those, trials that threw (outcome "error")
+  std::string first_error;         // "trial I (...): message" of the first of them
   bool interrupted = false;
   double wall_s = 0.0;
   double db_write_s = 0.0;    // time inside ResultsStore::write_trials
@@ -40,8 +45,8 @@ struct RunStats {
 };
 
 // Runs the plan's trials of `options.shard` that `store` does not hold yet. A trial that throws
-// stops the sweep: running trials finish and are committed, then the exception is rethrown with
-// the trial's index and overrides.
+// is stored as an error, or with `stop_on_error` stops the sweep: running trials finish and are
+// committed, then the exception is rethrown with the trial's index and overrides.
 RunStats run_trials(const SweepPlan& plan, const TrialFunction& trial, ResultsStore& store,
                     std::int64_t experiment_id, const RunOptions& options);
 
@@ -50,7 +55,9 @@ struct SweepJob {
   std::filesystem::path sweep_file;
   std::vector<std::string> sets;  // extra base overrides ("KEY=VALUE")
   std::filesystem::path out;
-  bool resume = false;  // continue `out` if it exists (it must hold the same plan)
+  // Continue `out` if it exists (it must hold the same plan): skip the trials it holds, except
+  // errors, which run again.
+  bool resume = false;
   RunOptions run;
 };
 

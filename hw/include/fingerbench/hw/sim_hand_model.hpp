@@ -28,6 +28,9 @@ namespace fingerbench::hw {
 
 struct SimHandModelConfig {
   std::int32_t ipnm = 20000;  // must equal the emulated pucks' IPNM (PuckEmulatorConfig::ipnm)
+  // Bus-time mode: physics steps per advance() at most, so that a slow machine (a qemu guest)
+  // keeps answering within the host's timeouts; the emulated hand then lags behind the bus.
+  int max_steps_per_advance = 8;
 };
 
 class SimHandModel final : public EmulatedHandModel {
@@ -39,8 +42,11 @@ class SimHandModel final : public EmulatedHandModel {
   // Bus-time mode: before answering, step the physics to time_source() (no step backwards).
   // An empty function returns to lock-step mode.
   void set_time_source(std::function<double()> time_source);
-  // Steps the physics to the time source now (bus-time mode only; a no-op in lock-step mode).
+  // Steps the physics towards the time source (at most max_steps_per_advance steps; bus-time
+  // mode only, a no-op in lock-step mode). Only reads (positions, pads) advance on their own.
   void advance();
+  // How far the physics is behind the time source after the last advance(), s.
+  double lag_s() const { return lag_s_; }
 
   std::int32_t position_counts(int motor) override;
   void pad_pressures_kpa(int motor, std::span<double, kCellsPerPad> out) override;
@@ -65,6 +71,7 @@ class SimHandModel final : public EmulatedHandModel {
   core::MotorCounts targets_{};
   std::array<int, 4> modes_{};
   int homes_ = 0;
+  double lag_s_ = 0.0;
 };
 
 }  // namespace fingerbench::hw

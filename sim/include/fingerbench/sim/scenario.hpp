@@ -27,10 +27,10 @@ enum class LayoutChoice { Pps, Bh8280 };
 
 struct HandSetup {
   LayoutChoice layout = LayoutChoice::Pps;
-  std::optional<double> spread_rad;  // default: the planner's default for the object
-  double grasp_torque_nm = 0.35;     // torque limit of every finger while closing and lifting
-  double breakaway_torque_nm = 1.5;  // TorqueSwitch threshold at the proximal joint
-  double max_torque_nm = 2.5;        // ceiling of any torque limit (the puck's MT saturation)
+  std::optional<double> spread_rad;    // default: the planner's default for the object
+  double grasp_torque_nm = 0.35;       // torque limit of every finger while closing and lifting
+  double breakaway_torque_nm = 1.5;    // TorqueSwitch threshold at the proximal joint
+  double max_torque_nm = 2.5;          // ceiling of any torque limit (the puck's MT saturation)
   double stiffness_nm_per_rad = 20.0;  // puck position-loop stiffness at the proximal joint
 };
 
@@ -73,7 +73,7 @@ struct Scenario {
   HandSetup hand;
   GraspSetup grasp;
   LiftSetup lift;
-  std::optional<ObjectPath> path;    // default: the planner's default path for the object
+  std::optional<ObjectPath> path;  // default: the planner's default path for the object
   // Waypoints executed (one per tactile frame, readjustments aside): the planner's waypoints, at
   // its own resolution (path->max_step_m / max_step_rad), are executed as linear ramps of motor
   // counts spread over this many frames, as the slopes of the paper's Figure 6a. 0 = one frame
@@ -81,7 +81,11 @@ struct Scenario {
   int executed_steps = 0;
   PlannerErrorModel planner_errors;  // seed is set from the trial seed
   double planner_squeeze_m = 0.0;
-  SensorModelConfig sensor;  // seed is set from the trial seed
+  // Where the planner believes the object is at the grasp: where the physics put it after the
+  // lift (measured), or where the grasp was planned (nominal: the idealised geometric planner,
+  // which knows nothing of the shift of the object while the fingers closed).
+  bool plan_from_measured_pose = true;
+  SensorModelConfig sensor;      // seed is set from the trial seed
   CompliantLayer tactile_layer;  // the pads' compliant layer (shape of the pressure profile)
   PhysicsConfig physics;
   TableConfig table;

@@ -57,16 +57,16 @@ struct TrialResult {
   std::uint64_t seed = 0;
   nlohmann::json params;  // every parameter in force, physics settings, versions
   TrialOutcome outcome = TrialOutcome::Timeout;
-  int stop_finger = 0;    // 1..3, 0 = none (null in JSON)
+  int stop_finger = 0;  // 1..3, 0 = none (null in JSON)
   TrialMetrics metrics;
   double sim_time_s = 0.0;
   double wall_time_s = 0.0;
   double physics_wall_s = 0.0;  // wall time spent inside Bullet's stepSimulation
   // The framework's share, by part (not in summary.json: wall times differ between runs).
-  double tactile_wall_s = 0.0;  // the tactile model and sensor at the tactile rate
-  double planner_wall_s = 0.0;  // default set-up, nominal grasp and the plan
-  std::vector<SeriesSample> series;      // filled when requested
-  std::vector<core::Event> events;       // every decision event
+  double tactile_wall_s = 0.0;       // the tactile model and sensor at the tactile rate
+  double planner_wall_s = 0.0;       // default set-up, nominal grasp and the plan
+  std::vector<SeriesSample> series;  // filled when requested
+  std::vector<core::Event> events;   // every decision event
 };
 
 nlohmann::json summary_json(const TrialResult& r);  // the summary.json document
@@ -92,7 +92,8 @@ struct TaskPhaseResult {
 TaskPhaseResult run_task_phase_simulated(TaskPhase& phase);
 
 // What a sweep (or the CLI) asks for: a scenario by name (scenarios/NAME.yaml) or path, `--set`
-// overrides applied in order (keys such as "object.mass", "policy", "sensor.noise_std_kpa"), a seed.
+// overrides applied in order (keys such as "object.mass", "policy", "sensor.noise_std_kpa"), a
+// seed.
 struct TrialRequest {
   std::string scenario;
   std::vector<std::pair<std::string, std::string>> overrides;

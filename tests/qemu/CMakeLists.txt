@@ -1,0 +1,14 @@
+# The kernel-CAN test (label kernel-can): the puck emulator and the hw backend over vcan0, directly
+# where this kernel has vcan, else inside Debian's kernel booted under qemu (tcg). The script skips
+# (exit 77) with a loud reason only when neither is possible. Kernel and modules are cached in
+# BUILD/qemu-cache (downloaded once with apt-get download).
+if(TARGET test_hw AND TARGET fingerbench)
+  add_test(NAME kernel_can_qemu
+           COMMAND ${PROJECT_SOURCE_DIR}/scripts/qemu-can/run.sh
+                   --test-hw $<TARGET_FILE:test_hw>
+                   --fingerbench $<TARGET_FILE:fingerbench>
+                   --cache ${PROJECT_BINARY_DIR}/qemu-cache
+                   --timeout 840)
+  set_tests_properties(kernel_can_qemu PROPERTIES LABELS kernel-can SKIP_RETURN_CODE 77
+                       TIMEOUT 900)
+endif()

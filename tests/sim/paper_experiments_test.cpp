@@ -1,0 +1,97 @@
+// The paper's three experiments (section 5) as scenarios, checked from summary.json and the
+// decision events. Each scenario runs once per policy (cached in the fixture) and every assertion
+// about it shares that run.
+//
+// Status (see the report in the issue): the cylinder reproduces the early F1/F2 readjustments,
+// F3's later ones and the open-loop drop, but ends on an F2 pressure change instead of F3 weak
+// contact; the sphere and box grasps do not hold yet (the sphere is not grasped with the hand
+// presented from the side over the table; the box is left on the table). Those checks are
+// DISABLED_ until the scenes grasp; they state the paper's outcomes and must not be weakened.
+#include <limits>
+#include <map>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "fingerbench/sim/trial.hpp"
+
+namespace fb = fingerbench;
+
+namespace {
+
+class PaperExperiments : public ::testing::Test {
+ protected:
+  // One run per (scenario, policy) for the whole test program.
+  static const fb::sim::TrialResult& run(const std::string& scenario, const std::string& policy) {
+    static std::map<std::string, fb::sim::TrialResult> cache;
+    const std::string key = scenario + "/" + policy;
+    auto it = cache.find(key);
+    if (it == cache.end()) {
+      fb::sim::TrialRequest r;
+      r.scenario = scenario;
+      r.overrides = {{"policy", policy}};
+      it = cache.emplace(key, fb::sim::run_trial(r)).first;
+    }
+    return it->second;
+  }
+  static nlohmann::json summary(const std::string& scenario, const std::string& policy) {
+    return fb::sim::summary_json(run(scenario, policy));
+  }
+  // Time of finger f's first readjustment, +inf if none.
+  static double first_readjust_s(const fb::sim::TrialResult& r, int finger) {
+    for (const fb::core::Event& e : r.events)
+      if (e.action == fb::core::Action::Readjust && e.finger == finger) return e.time_s;
+    return std::numeric_limits<double>::infinity();
+  }
+  // The open-loop baseline fails on the same long trajectory: dropped, or slipped a lot.
+  static void expect_open_loop_fails(const std::string& scenario) {
+    const auto j = summary(scenario, "open-loop");
+    const bool dropped = j["outcome"] == "dropped";
+    EXPECT_TRUE(dropped || j["metrics"]["slip_mm"].get<double>() > 10.0) << j["metrics"].dump();
+    EXPECT_EQ(j["metrics"]["readjustments"], nlohmann::json({0, 0, 0}));
+  }
+};
+
+TEST_F(PaperExperiments, CylinderReadjustsF1AndF2BeforeF3) {
+  const fb::sim::TrialResult& r = run("paper-cylinder", "paper");
+  const double f3 = first_readjust_s(r, 3);
+  EXPECT_LT(first_readjust_s(r, 1), f3);
+  EXPECT_LT(first_readjust_s(r, 2), f3);
+  EXPECT_TRUE(std::isfinite(f3)) << "F3 is never readjusted";
+  EXPECT_GT(r.metrics.readjustments[2], 0);
+}
+
+TEST_F(PaperExperiments, CylinderHoldsWithThePaperPolicy) {
+  const auto j = summary("paper-cylinder", "paper");
+  EXPECT_NE(j["outcome"], "dropped");
+}
+
+TEST_F(PaperExperiments, DISABLED_CylinderStopsOnF3WeakContactBeforeTheEnd) {
+  const auto j = summary("paper-cylinder", "paper");
+  EXPECT_EQ(j["outcome"], "weak_contact_stop");
+  EXPECT_EQ(j["stop_finger"], 3);
+  EXPECT_LT(j["params"]["plan"]["waypoints_executed"].get<int>(),
+            j["params"]["plan"]["planned_steps"].get<int>());
+}
+
+TEST_F(PaperExperiments, CylinderOpenLoopFails) { expect_open_loop_fails("paper-cylinder"); }
+
+TEST_F(PaperExperiments, DISABLED_SphereCompletesWithF3Readjustments) {
+  const fb::sim::TrialResult& r = run("paper-sphere", "paper");
+  EXPECT_EQ(std::string(fb::sim::to_string(r.outcome)), "completed");
+  EXPECT_GT(r.metrics.readjustments[2], 0);
+  // F3 is held near its readjustment threshold (30 kPa), above its safety threshold (20 kPa).
+  EXPECT_GE(r.metrics.min_pressure_kpa[2], 20.0);
+}
+
+TEST_F(PaperExperiments, DISABLED_SphereOpenLoopFails) { expect_open_loop_fails("paper-sphere"); }
+
+TEST_F(PaperExperiments, DISABLED_BoxStopsOnPressureChange) {
+  const auto j = summary("paper-box", "paper");
+  EXPECT_EQ(j["outcome"], "pressure_change_stop");
+  EXPECT_FALSE(j["stop_finger"].is_null());
+}
+
+TEST_F(PaperExperiments, DISABLED_BoxOpenLoopFails) { expect_open_loop_fails("paper-box"); }
+
+}  // namespace

@@ -1,0 +1,126 @@
+// Trials as a whole: the same scenario and seed give a bit-identical summary.json (apart from
+// wall_time_s), and invalid scenarios, objects and --set values fail with an error that names the
+// key, before anything is simulated or written.
+#include <cstdlib>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "fingerbench/io/config.hpp"
+#include "fingerbench/sim/scenario.hpp"
+#include "fingerbench/sim/trial.hpp"
+
+namespace fb = fingerbench;
+using fb::sim::TrialRequest;
+
+namespace {
+
+// A short paper-cylinder: the whole procedure (close, lift, task, hold), a few seconds of task.
+TrialRequest short_cylinder(std::uint64_t seed) {
+  TrialRequest r;
+  r.scenario = "paper-cylinder";
+  r.seed = seed;
+  r.overrides = {
+      {"task.timeout_s", "1.5"}, {"sensor.noise_std_kpa", "0.3"}, {"planner.noise_counts", "20"}};
+  return r;
+}
+
+nlohmann::json without_wall_time(nlohmann::json j) {
+  j.erase("wall_time_s");
+  return j;
+}
+
+// The message of the ConfigError that loading the scenario with these overrides throws.
+std::string load_error(const std::vector<std::string>& overrides,
+                       const std::string& scenario = "paper-cylinder") {
+  try {
+    fb::sim::load_scenario(scenario, overrides);
+  } catch (const fb::io::ConfigError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+}  // namespace
+
+TEST(TrialTest, SameScenarioAndSeedGiveBitIdenticalSummary) {
+  const fb::sim::TrialResult a = fb::sim::run_trial(short_cylinder(7));
+  const fb::sim::TrialResult b = fb::sim::run_trial(short_cylinder(7));
+  const std::string ja = without_wall_time(fb::sim::summary_json(a)).dump();
+  const std::string jb = without_wall_time(fb::sim::summary_json(b)).dump();
+  EXPECT_EQ(ja, jb);
+  // The trial really ran: it simulated past the lift and recorded the parameters in force.
+  EXPECT_GT(a.sim_time_s, 3.0);
+  EXPECT_EQ(fb::sim::summary_json(a)["params"]["seed"], 7);
+}
+
+TEST(TrialTest, AnotherSeedChangesTheNoisyTrial) {
+  const auto a = fb::sim::summary_json(fb::sim::run_trial(short_cylinder(1)));
+  const auto b = fb::sim::summary_json(fb::sim::run_trial(short_cylinder(2)));
+  EXPECT_NE(without_wall_time(a)["metrics"].dump(), without_wall_time(b)["metrics"].dump());
+}
+
+TEST(TrialTest, SummaryHasEveryRequiredField) {
+  const auto j = fb::sim::summary_json(fb::sim::run_trial(short_cylinder(0)));
+  for (const char* key : {"scenario", "object", "policy", "seed", "params", "outcome",
+                          "stop_finger", "metrics", "sim_time_s", "wall_time_s"})
+    EXPECT_TRUE(j.contains(key)) << key;
+  for (const char* key : {"goal_error_mm", "slip_mm", "contact_breaks", "readjustments",
+                          "min_pressure_kpa", "max_pressure_kpa"})
+    EXPECT_TRUE(j["metrics"].contains(key)) << key;
+  EXPECT_EQ(j["metrics"]["readjustments"].size(), 3u);
+  for (const char* key : {"physics", "versions", "thresholds", "tactile", "planner", "plan"})
+    EXPECT_TRUE(j["params"].contains(key)) << key;
+  EXPECT_EQ(j["object"], "tin");
+}
+
+TEST(TrialTest, InvalidValuesNameTheirKey) {
+  EXPECT_NE(load_error({"no_such_key=1"}).find("no_such_key"), std::string::npos);
+  EXPECT_NE(load_error({"hand.grasp_torque_nm=nan"}).find("grasp_torque_nm"), std::string::npos);
+  EXPECT_NE(load_error({"object.mass=-0.4"}).find("mass"), std::string::npos);
+  EXPECT_NE(load_error({"object=no-such-object"}).find("no-such-object"), std::string::npos);
+  EXPECT_NE(load_error({"policy=no-such-policy"}).find("no-such-policy"), std::string::npos);
+  EXPECT_NE(load_error({"policy=no-such-policy"}).find("policy"), std::string::npos);
+  EXPECT_NE(load_error({"planner.reference=psychic"}).find("reference"), std::string::npos);
+  EXPECT_NE(load_error({"tactile.layer_thickness_mm=-3"}).find("layer_thickness_mm"),
+            std::string::npos);
+  EXPECT_EQ(load_error({}), "");  // the scenario itself is valid
+}
+
+TEST(TrialTest, InvalidObjectFileNamesFileAndKey) {
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "fb_trial_test";
+  std::filesystem::create_directories(dir);
+  const std::filesystem::path scenario = dir / "bad-object.yaml";
+  {
+    std::FILE* f = std::fopen(scenario.c_str(), "w");
+    ASSERT_NE(f, nullptr);
+    std::fputs(
+        "name: bad-object\nobject: tin\nobject_overrides:\n  density_typo: 3\n"
+        "thresholds:\n  F1: {readjust_kpa: 10, safety_kpa: 5, change_kpa: 15}\n"
+        "  F2: {readjust_kpa: 10, safety_kpa: 5, change_kpa: 15}\n"
+        "  F3: {readjust_kpa: 20, safety_kpa: 10, change_kpa: 25}\n",
+        f);
+    std::fclose(f);
+  }
+  const std::string e = load_error({}, scenario.string());
+  EXPECT_NE(e.find("density_typo"), std::string::npos) << e;
+  std::filesystem::remove_all(dir);
+}
+
+#ifdef FINGERBENCH_BINARY_DIR
+TEST(TrialTest, CliWritesNothingOnInvalidInput) {
+  const std::filesystem::path cli =
+      std::filesystem::path(FINGERBENCH_BINARY_DIR) / "bench" / "fingerbench";
+  if (!std::filesystem::exists(cli)) GTEST_SKIP() << cli << " not built";
+  const std::filesystem::path out = std::filesystem::temp_directory_path() / "fb_trial_cli_out";
+  std::filesystem::remove_all(out);
+  for (const char* bad : {"object.mass=-1", "no_such_key=1", "policy=nope", "object.mass=nan"}) {
+    const std::string cmd = "'" + cli.string() + "' run --scenario paper-cylinder --set '" + bad +
+                            "' --out '" + out.string() + "' > /dev/null 2>&1";
+    EXPECT_NE(std::system(cmd.c_str()), 0) << bad;
+    EXPECT_FALSE(std::filesystem::exists(out)) << bad;
+  }
+}
+#endif
