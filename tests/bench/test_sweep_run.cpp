@@ -91,7 +91,7 @@ std::string contents(const fs::path& db_path) {
       "goal_error_mm, slip_mm, contact_breaks_f1, contact_breaks_f2, contact_breaks_f3, "
       "readjustments_f1, readjustments_f2, readjustments_f3, min_pressure_kpa_f1, "
       "min_pressure_kpa_f2, min_pressure_kpa_f3, max_pressure_kpa_f1, max_pressure_kpa_f2, "
-      "max_pressure_kpa_f3, sim_time_s, params_json FROM trials ORDER BY trial_index",
+      "max_pressure_kpa_f3, sim_time_s, params_json, error FROM trials ORDER BY trial_index",
       "SELECT * FROM trial_params ORDER BY trial_index, key",
       "SELECT * FROM trial_series ORDER BY trial_index, sample",
       "SELECT * FROM trial_events ORDER BY trial_index, event",
@@ -185,10 +185,42 @@ TEST_F(SweepRun, ResumeAfterInterruptionRunsOnlyTheMissingTrials) {
   EXPECT_EQ(count(dir_ / "part.sqlite", "SELECT count(*) FROM experiments"), 2);
 }
 
-TEST_F(SweepRun, FailingTrialKeepsFinishedOnesAndResumeCompletes) {
+TEST_F(SweepRun, FailingTrialIsStoredAsAnErrorAndRetriedOnResume) {
+  run(job("full.sqlite"));
+  auto flaky = [](const TrialRequest& r) {
+    for (const auto& [k, v] : r.overrides) {
+      if (k == "object.friction" && v == "0.6") throw std::runtime_error("planner: unreachable");
+    }
+    return fb::fake_trial(r);
+  };
+  const auto first = run(job("part.sqlite", 2), flaky);
+  EXPECT_EQ(first.status, "completed");
+  EXPECT_EQ(first.stats.ran, kTrials);
+  EXPECT_EQ(first.stats.errors, kTrials / 3);
+  EXPECT_NE(first.stats.first_error.find("planner: unreachable"), std::string::npos);
+  EXPECT_EQ(count(dir_ / "part.sqlite",
+                  "SELECT count(*) FROM trials WHERE outcome = 'error' AND error LIKE 'planner:%' "
+                  "AND slip_mm IS NULL"),
+            static_cast<std::int64_t>(kTrials / 3));
+  // Their parameters are kept, so the failing configurations can be found.
+  EXPECT_EQ(count(dir_ / "part.sqlite",
+                  "SELECT count(*) FROM trial_params p JOIN trials t USING (trial_index) WHERE "
+                  "t.outcome = 'error' AND p.key = 'object.friction' AND p.value = '0.6'"),
+            static_cast<std::int64_t>(kTrials / 3));
+  auto resume = job("part.sqlite", 2);
+  resume.resume = true;
+  const auto second = run(resume);
+  EXPECT_EQ(second.stats.ran, kTrials / 3);
+  EXPECT_EQ(second.stats.errors, 0u);
+  EXPECT_EQ(contents(dir_ / "part.sqlite"), contents(dir_ / "full.sqlite"));
+}
+
+TEST_F(SweepRun, StopOnErrorKeepsFinishedTrialsAndResumeCompletes) {
   run(job("full.sqlite"));
   std::atomic<int> calls{0};
-  EXPECT_THROW(run(job("part.sqlite"),
+  auto strict = job("part.sqlite");
+  strict.run.stop_on_error = true;
+  EXPECT_THROW(run(strict,
                    [&](const TrialRequest& r) {
                      if (++calls == 5) throw std::runtime_error("physics exploded");
                      return fb::fake_trial(r);
