@@ -3,6 +3,7 @@
 //   BM_SweepThroughput/jobs:J  trials per second with J worker threads (target: J=2 >= 1.8x J=1),
 //                              db_write_share_pct, the share of the sweep's wall time spent in
 //                              database writes (target <= 2 %), and worker_busy_pct (see below)
+//   BM_SweepSleepingTrials/jobs:J  the engine's own scaling, with trials that need no CPU
 //   BM_WriteTrial/series:S     cost of committing one trial (with and without a 30 Hz series)
 //   BM_Report10k               `fingerbench report` tables over 10 000 trials (target: the whole
 //                              report, plots included, < 30 s; plots: see --with-plots below)
@@ -16,6 +17,7 @@
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <thread>
 
 #include "fingerbench/bench/fake_trial.hpp"
 #include "fingerbench/bench/report.hpp"
@@ -96,6 +98,39 @@ BENCHMARK(BM_SweepThroughput)
     ->Unit(benchmark::kMillisecond)
     ->MinTime(2.0);
 
+// The same with trials that sleep 20 ms instead of computing: they need no CPU, so the ratio of
+// jobs:2 to jobs:1 shows the engine's own scaling even on a loaded machine (ideal: 2.0).
+void BM_SweepSleepingTrials(benchmark::State& state) {
+  const int jobs = static_cast<int>(state.range(0));
+  const auto sweep = write_sweep("sleeping", kTrialsPerSweep / 8, 2, false);
+  const fb::TrialFunction trial = [](const fingerbench::sim::TrialRequest& r) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    return fb::fake_trial(r);
+  };
+  double wall = 0.0;
+  std::size_t trials = 0;
+  for (auto _ : state) {
+    fb::SweepJob job;
+    job.sweep_file = sweep;
+    job.out = scratch("sleeping-" + std::to_string(jobs) + ".sqlite");
+    remove_db(job.out);
+    job.run.jobs = jobs;
+    const auto result = fb::execute_sweep(job, trial, {});
+    wall += result.stats.wall_s;
+    trials += result.stats.ran;
+    state.SetIterationTime(result.stats.wall_s);
+    remove_db(job.out);
+  }
+  state.counters["trials_per_s"] = static_cast<double>(trials) / wall;
+}
+BENCHMARK(BM_SweepSleepingTrials)
+    ->ArgName("jobs")
+    ->Arg(1)
+    ->Arg(2)
+    ->UseManualTime()
+    ->Unit(benchmark::kMillisecond)
+    ->MinTime(1.0);
+
 void BM_WriteTrial(benchmark::State& state) {
   const bool series = state.range(0) != 0;
   const auto sweep = write_sweep("write", 64, 4, series);
@@ -105,7 +140,7 @@ void BM_WriteTrial(benchmark::State& state) {
   auto store = fb::ResultsStore::create(db, fb::identity_of(loaded.plan));
   const auto experiment = store.begin_experiment({});
   std::vector<fb::TrialRecord> records;
-  for (const auto& t : loaded.plan.trials) records.push_back({&t, fb::fake_trial(t.request)});
+  for (const auto& t : loaded.plan.trials) records.push_back({&t, fb::fake_trial(t.request), {}});
   std::size_t next = 0;
   for (auto _ : state) {
     if (next == records.size()) {  // start over in a fresh table

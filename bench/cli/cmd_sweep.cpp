@@ -90,12 +90,15 @@ int run_sweep(int argc, char** argv) {
            "1/1");
   p.repeated("--set", "KEY=VALUE", "override a scenario value in every trial");
   p.option("--report", "DIR", "write the report of DB to DIR afterwards");
+  p.flag("--stop-on-error", "stop at the first trial that throws (default: store it as 'error')");
   p.flag("--dry-run", "print the expanded trials and exit; nothing is written");
   p.flag("--fake-trials", "replace the simulator by a fast deterministic fake (pipeline tests)");
   p.epilog(
       "Everything is validated before DB is created. Progress goes to stderr. Ctrl-C (or\n"
       "SIGTERM) lets the running trials finish and exits 130; kill -9 loses no committed trial.\n"
-      "Either way, run again with --resume. Merge shard databases with `fingerbench merge`.\n");
+      "Either way, run again with --resume. A trial that throws (e.g. the planner cannot grasp)\n"
+      "is stored with outcome 'error' and its message, and --resume retries it.\n"
+      "Merge shard databases with `fingerbench merge`.\n");
   const Args args = p.parse(argc, argv);
   const auto jobs = args.integer("--jobs");
   if (jobs < 1 || jobs > 1024) throw UsageError("--jobs must be in [1, 1024]");
@@ -109,6 +112,7 @@ int run_sweep(int argc, char** argv) {
   job.resume = args.flag("--resume");
   job.run.jobs = static_cast<int>(jobs);
   job.run.shard = shard_argument(args);
+  job.run.stop_on_error = args.flag("--stop-on-error");
   if (args.flag("--dry-run")) {
     print_plan(bench::load_sweep(job.sweep_file, job.sets, validate), job.run.shard);
     return 0;
@@ -134,6 +138,10 @@ int run_sweep(int argc, char** argv) {
             << "; " << bench::format_duration(s.wall_s) << " wall, database writes " << std::fixed
             << std::setprecision(2) << (s.wall_s > 0 ? 100.0 * s.db_write_s / s.wall_s : 0.0)
             << " % of it -> " << job.out.string() << "\n";
+  if (s.errors > 0) {
+    std::cerr << "sweep: warning: " << s.errors << " trials threw and are stored with outcome "
+              << "'error' (--resume runs them again); the first: " << s.first_error << "\n";
+  }
   if (result.status == "interrupted") {
     std::cerr << "sweep: interrupted; continue with --resume\n";
     return 130;

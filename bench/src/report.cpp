@@ -25,11 +25,15 @@ namespace fingerbench::bench {
 namespace {
 
 struct Accumulator {
-  int trials = 0, success = 0, stop = 0, drop = 0, timeouts = 0;
+  int trials = 0, errors = 0, success = 0, stop = 0, drop = 0, timeouts = 0;
   std::vector<double> slip, goal, peak;
   double readjustments = 0.0;
   void add(const std::string& outcome, double slip_mm, double goal_mm, double peak_kpa,
            double readj) {
+    if (outcome == "error") {
+      ++errors;
+      return;
+    }
     ++trials;
     if (outcome == "completed") {
       ++success;
@@ -51,6 +55,7 @@ struct Accumulator {
     g.object = std::move(object);
     g.friction = std::move(friction);
     g.trials = trials;
+    g.errors = errors;
     g.success = wilson_interval(success, trials);
     g.stop = wilson_interval(stop, trials);
     g.drop = wilson_interval(drop, trials);
@@ -122,7 +127,7 @@ std::vector<std::string> group_header(bool detailed) {
     h.emplace_back("friction");
   }
   for (const char* c : {"n", "success % [95 % CI]", "stop % [95 % CI]", "drop % [95 % CI]",
-                        "timeouts", "median slip (mm)", "median goal error (mm)",
+                        "timeouts", "errors", "median slip (mm)", "median goal error (mm)",
                         "median peak pressure (kPa)", "readjustments / trial"}) {
     h.emplace_back(c);
   }
@@ -140,6 +145,7 @@ std::vector<std::string> group_row(const GroupSummary& g, bool detailed) {
   r.push_back(rate(g.stop));
   r.push_back(rate(g.drop));
   r.push_back(std::to_string(g.timeouts));
+  r.push_back(std::to_string(g.errors));
   r.push_back(fixed(g.median_slip_mm, 2));
   r.push_back(fixed(g.median_goal_error_mm, 2));
   r.push_back(fixed(g.median_peak_pressure_kpa, 1));
@@ -233,6 +239,8 @@ std::string summary_line(const ReportData& d) {
 constexpr const char* kDefinitions =
     "Success: the task completed (outcome `completed`). Stop: the policy stopped the task "
     "(`weak_contact_stop` or `pressure_change_stop`). Drop: the object fell (`dropped`). "
+    "Errors: trials that threw (e.g. the planner could not reach the object); they are not "
+    "counted in n, the rates or the medians. "
     "Intervals are 95 % Wilson score intervals. Peak pressure: the highest maximum pressure "
     "of any finger during the trial.";
 

@@ -112,7 +112,8 @@ def load_database(path):
                 row["friction_in_force"] = repr(float(obj["friction"]))
         except (ValueError, TypeError):
             pass
-        t.rows.append(row)
+        if row["outcome"] != "error":  # trials that threw have no results
+            t.rows.append(row)
     t.swept = [k for (k,) in db.execute("SELECT key FROM swept_keys ORDER BY position")]
     for r in db.execute("SELECT trial_index, time_s, max_pressure_kpa_f1, max_pressure_kpa_f2,"
                         " max_pressure_kpa_f3 FROM trial_series ORDER BY trial_index, sample"):
@@ -129,6 +130,8 @@ def load_csv(path):
     t = Trials()
     with open(path, newline="") as f:
         for r in csv.DictReader(f):
+            if r["outcome"] == "error":
+                continue
             params = {k[len("param."):]: v for k, v in r.items() if k.startswith("param.") and v}
             t.rows.append({"trial_index": int(r["trial_index"]), "policy": r["policy"],
                            "object": r["object"], "outcome": r["outcome"],

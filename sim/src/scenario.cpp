@@ -212,6 +212,8 @@ Scenario load_scenario(const std::string& name_or_path, std::span<const std::str
   if (const auto table = root.optional_mapping("table")) {
     s.table.enabled = table->boolean("enabled", true);
     s.table.friction = table->non_negative("friction", s.table.friction);
+    // A small half extent turns the table into a pedestal the fingers can reach past.
+    s.table.half_extent_m = table->positive("half_extent_m", s.table.half_extent_m);
   }
   if (const auto task = root.optional_mapping("task")) {
     s.task.tactile_rate_hz = task->number("tactile_rate_hz", 30.0, {1.0, 1000.0});
@@ -329,7 +331,9 @@ nlohmann::json scenario_params_json(const Scenario& s) {
                   {"friction_erp", s.physics.friction_erp},
                   {"split_impulse", false},
                   {"gravity_mps2", vec3(s.physics.gravity_mps2)}};
-  j["table"] = {{"enabled", s.table.enabled}, {"friction", s.table.friction}};
+  j["table"] = {{"enabled", s.table.enabled},
+                {"friction", s.table.friction},
+                {"half_extent_m", s.table.half_extent_m}};
   j["task"] = {{"tactile_rate_hz", s.task.tactile_rate_hz},
                {"timeout_s", s.task.timeout_s},
                {"hold_time_s", s.task.hold_time_s},

@@ -76,6 +76,7 @@ TEST_F(Report, WritesMarkdownAndHtmlWithTheTables) {
   md << std::ifstream(dir_ / "out" / "report.md").rdbuf();
   html << std::ifstream(dir_ / "out" / "report.html").rdbuf();
   EXPECT_NE(md.str().find("| paper | tin | 0.3 | 6 |"), std::string::npos) << md.str();
+  EXPECT_NE(md.str().find("| errors |"), std::string::npos);
   EXPECT_NE(md.str().find("48 of 48 trials"), std::string::npos);
   EXPECT_NE(html.str().find("<td>open-loop</td>"), std::string::npos);
   EXPECT_EQ(html.str().find("<img"), std::string::npos);  // no plots asked for

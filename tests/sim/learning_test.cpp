@@ -139,6 +139,20 @@ TEST(ThresholdLearning, LearnedValuesSurviveTheFileAndTheScenarioOverrides) {
   std::filesystem::remove(file);
 }
 
+// What `hw run --thresholds` and the replay read: every shipped file, header comment included.
+TEST(ThresholdLearning, ShippedThresholdFilesReadAndValidate) {
+  const std::filesystem::path dir = std::filesystem::path(FINGERBENCH_SOURCE_DIR) / "thresholds";
+  int files = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(dir)) {
+    if (entry.path().extension() != ".yaml") continue;
+    ++files;
+    const core::Thresholds t = io::read_thresholds_file(entry.path());
+    EXPECT_TRUE(core::threshold_error(t).empty()) << entry.path();
+    for (const core::FingerThresholds& f : t.finger) EXPECT_LE(f.safety_kpa, f.readjust_kpa);
+  }
+  EXPECT_GE(files, 1);
+}
+
 TEST(ThresholdLearning, JudgesTrialsAsThePaperDoes) {
   LearningOptions o;
   o.slip_tolerance_mm = 2.0;

@@ -7,6 +7,7 @@
 // contact; the sphere and box grasps do not hold yet (the sphere is not grasped with the hand
 // presented from the side over the table; the box is left on the table). Those checks are
 // DISABLED_ until the scenes grasp; they state the paper's outcomes and must not be weakened.
+#include <cmath>
 #include <limits>
 #include <map>
 #include <string>

@@ -19,7 +19,8 @@ struct GroupSummary {
   // The object's friction coefficient as swept or in force ("" per policy); for a random axis
   // (more than 12 distinct values) a bin "lo–hi" of 10 equal-width bins.
   std::string friction;
-  int trials = 0;
+  int trials = 0;      // with an outcome; the rates and medians are over these
+  int errors = 0;      // trials that threw (outcome "error"): not in `trials`
   Proportion success;  // outcome "completed"
   Proportion stop;     // "weak_contact_stop" or "pressure_change_stop"
   Proportion drop;     // "dropped"
