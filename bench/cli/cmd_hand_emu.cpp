@@ -39,7 +39,8 @@ std::size_t parse_puck(const std::string& text, const std::string& fault) {
   static constexpr std::string_view names[] = {"F1", "F2", "F3", "spread"};
   for (std::size_t m = 0; m < 4; ++m)
     if (text == names[m] || text == std::to_string(11 + m)) return m;
-  throw UsageError("--fault " + fault + ": puck '" + text + "' is not F1, F2, F3, spread or 11..14");
+  throw UsageError("--fault " + fault + ": puck '" + text +
+                   "' is not F1, F2, F3, spread or 11..14");
 }
 
 int parse_count(const std::string& text, const std::string& fault) {
@@ -106,15 +107,18 @@ class EmulatorServer {
     model.set_time_source([&] {
       return sim_origin_s + std::chrono::duration<double>(Clock::now() - wall_origin).count();
     });
+    hw::StopSignalGuard guard;  // before announcing: a Ctrl-C from then on is never lost
     std::printf("hand-emu: serving pucks 11..14 on %s (object %s); Ctrl-C to stop\n",
                 iface_.c_str(), phase.scene.object().spec().name.c_str());
     std::fflush(stdout);
-    hw::StopSignalGuard guard;
     sim::TaskPhaseResult result;
     const double period_s = 1.0 / phase.config.tactile_rate_hz;
     double next_check_s = sim_origin_s + period_s;
     while (!guard.stop_requested()) {
-      const hw::RecvStatus s = emulator.serve(bus, std::chrono::milliseconds(10));
+      // Answer every waiting frame before the physics moves on: a step can take milliseconds
+      // on a slow machine, longer than the host's read window.
+      hw::RecvStatus s = emulator.serve(bus, std::chrono::milliseconds(10));
+      while (s == hw::RecvStatus::Frame) s = emulator.serve(bus, std::chrono::microseconds(0));
       if (s == hw::RecvStatus::Closed) {
         std::fprintf(stderr, "hand-emu: %s went away\n", iface_.c_str());
         break;
@@ -181,7 +185,8 @@ int run_hand_emu(int argc, char** argv) {
   if (const auto object = args.find("--object")) request.overrides.emplace_back("object", *object);
   for (const std::string& kv : args.all("--set")) {
     const std::size_t eq = kv.find('=');
-    if (eq == std::string::npos || eq == 0) throw UsageError("--set " + kv + ": expected KEY=VALUE");
+    if (eq == std::string::npos || eq == 0)
+      throw UsageError("--set " + kv + ": expected KEY=VALUE");
     request.overrides.emplace_back(kv.substr(0, eq), kv.substr(eq + 1));
   }
   request.overrides.emplace_back("hand.tactile_layout", "bh8-280");

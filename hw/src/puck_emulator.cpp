@@ -89,9 +89,10 @@ void PuckEmulator::pump(FrameSink& out) {
 
 RecvStatus PuckEmulator::serve(CanBus& bus, std::chrono::microseconds timeout) {
   if (!held_.empty()) {
-    const auto next = std::min_element(held_.begin(), held_.end(), [](const auto& a, const auto& b) {
-                        return a.due < b.due;
-                      })->due;
+    const auto next =
+        std::min_element(held_.begin(), held_.end(), [](const auto& a, const auto& b) {
+          return a.due < b.due;
+        })->due;
     const auto until_due =
         std::chrono::duration_cast<std::chrono::microseconds>(next - Clock::now());
     timeout = std::clamp(until_due, std::chrono::microseconds(0), timeout);

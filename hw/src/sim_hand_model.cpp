@@ -61,13 +61,11 @@ double SimHandModel::mt_to_nm(std::int32_t mt) const {
 
 std::int32_t SimHandModel::position_counts(int motor) {
   check_motor(motor);
-  advance();
   return hand_.positions()[static_cast<std::size_t>(motor)];
 }
 
 void SimHandModel::pad_pressures_kpa(int motor, std::span<double, kCellsPerPad> out) {
   check_motor(motor);
-  advance();
   const core::TactelRange r = hand_.tactile_layout().pad_range(static_cast<std::size_t>(motor));
   const std::vector<double>& p = hand_.tactile().pressures_kpa;
   for (std::size_t k = 0; k < out.size(); ++k) out[k] = p[r.begin + k];

@@ -138,8 +138,8 @@ INSTANTIATE_TEST_SUITE_P(
                   [](PuckEmulator& e) { e.faults().drop_every[1] = 1; }, HandFault::PuckSilent, 1,
                   4},
         FaultCase{"drop every second reply", Link::Loopback,
-                  [](PuckEmulator& e) { e.faults().drop_every[0] = 2; }, HandFault::StaleTactile,
-                  0, 4},
+                  [](PuckEmulator& e) { e.faults().drop_every[0] = 2; }, HandFault::StaleTactile, 0,
+                  4},
         FaultCase{"drop positions", Link::SocketPair,
                   [](PuckEmulator& e) { e.faults().drop_positions[2] = true; },
                   HandFault::StalePosition, 2, 4},
@@ -162,9 +162,10 @@ INSTANTIATE_TEST_SUITE_P(
                   [](PuckEmulator& e) { e.faults().position_out_of_range[0] = true; },
                   HandFault::ValueOutOfRange, 0, 1},
         // A puck that falls silent part-way through a cycle (scheduled by frame count).
-        FaultCase{"silent puck", Link::Loopback,
-                  [](PuckEmulator& e) { e.schedule_faults(e.frames_handled() + 1, silent_puck(2)); },
-                  HandFault::PuckSilent, 2, 4},
+        FaultCase{
+            "silent puck", Link::Loopback,
+            [](PuckEmulator& e) { e.schedule_faults(e.frames_handled() + 1, silent_puck(2)); },
+            HandFault::PuckSilent, 2, 4},
         // Bus-off: the loopback bus's state, or an error frame on the socket.
         FaultCase{"bus-off (loopback)", Link::Loopback,
                   [](PuckEmulator& e) { e.faults().bus_off = true; }, HandFault::BusOff, -1, 1},
@@ -181,8 +182,12 @@ TEST(InjectedFaults, OccasionalDropsBelowTheThresholdDoNotStopTheTask) {
   // One reply in 13 of a puck that sends 6 per cycle: never two misses in consecutive cycles.
   Rig rig(Link::Loopback);
   rig.hand.start();
-  FaultCase fc{"occasional", Link::Loopback, [](PuckEmulator& e) { e.faults().drop_every[2] = 13; },
-               HandFault::None, -1, 0};
+  FaultCase fc{"occasional",
+               Link::Loopback,
+               [](PuckEmulator& e) { e.faults().drop_every[2] = 13; },
+               HandFault::None,
+               -1,
+               0};
   const Stop stop = run_until_stop(rig, fc);
   EXPECT_EQ(stop.ticks_after_injection, -1) << core::to_string(stop.outcome.fault.fault);
   EXPECT_GT(rig.emulator.frames_dropped(), 10u);
@@ -191,9 +196,12 @@ TEST(InjectedFaults, OccasionalDropsBelowTheThresholdDoNotStopTheTask) {
 
 TEST(InjectedFaults, DelayWithinTheWindowIsHarmless) {
   Rig rig(Link::SocketPair);
-  FaultCase fc{"short delay", Link::SocketPair,
+  FaultCase fc{"short delay",
+               Link::SocketPair,
                [](PuckEmulator& e) { e.faults().reply_delay[1] = std::chrono::microseconds(200); },
-               HandFault::None, -1, 0};
+               HandFault::None,
+               -1,
+               0};
   // A 200 us delay inside a 200 ms window: the host waits for it.
   BarrettHandConfig c = Rig::config();
   c.read_timeout = std::chrono::microseconds(200000);

@@ -5,9 +5,11 @@
 // limit (N*m = MT * 125 / IPNM, the inverse of BarrettHand::torque_to_mt).
 //
 // Time: in lock-step mode (no time source) the caller steps the physics (sim::SimClock) and the
-// model only reads and commands; deterministic. In bus-time mode every call first steps the
-// physics up to time_source() (simulated seconds), so a host on a real bus sees a hand that moves
-// in (emulated) real time.
+// model only reads and commands; deterministic. In bus-time mode the server calls advance() after
+// every frame it handled (and when the bus is quiet), which steps the physics towards
+// time_source() (simulated seconds) in bounded chunks; answers come at once from the state reached
+// so far, so a host on a real bus sees a hand that moves in (emulated) real time and never waits
+// on the physics.
 //
 // The emulated hand starts in the grasp the trial formed (closed and lifted): CMD HI is
 // acknowledged but does not move it (homing would drop the object), and entering PID keeps the
@@ -30,7 +32,7 @@ struct SimHandModelConfig {
   std::int32_t ipnm = 20000;  // must equal the emulated pucks' IPNM (PuckEmulatorConfig::ipnm)
   // Bus-time mode: physics steps per advance() at most, so that a slow machine (a qemu guest)
   // keeps answering within the host's timeouts; the emulated hand then lags behind the bus.
-  int max_steps_per_advance = 8;
+  int max_steps_per_advance = 1;
 };
 
 class SimHandModel final : public EmulatedHandModel {
@@ -43,7 +45,7 @@ class SimHandModel final : public EmulatedHandModel {
   // An empty function returns to lock-step mode.
   void set_time_source(std::function<double()> time_source);
   // Steps the physics towards the time source (at most max_steps_per_advance steps; bus-time
-  // mode only, a no-op in lock-step mode). Only reads (positions, pads) advance on their own.
+  // mode only, a no-op in lock-step mode).
   void advance();
   // How far the physics is behind the time source after the last advance(), s.
   double lag_s() const { return lag_s_; }
