@@ -4,6 +4,9 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <string>
+
+#include <unistd.h>
 
 #include "fingerbench/bench/fake_trial.hpp"
 #include "fingerbench/bench/progress.hpp"
@@ -19,7 +22,9 @@ namespace {
 class Report : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    dir_ = fs::path(FINGERBENCH_BINARY_DIR) / "test-bench-tmp" / "Report";
+    // One folder per process: ctest runs each test of this suite in its own process, in parallel.
+    dir_ = fs::path(FINGERBENCH_BINARY_DIR) / "test-bench-tmp" /
+           ("Report-" + std::to_string(::getpid()));
     fs::remove_all(dir_);
     fs::create_directories(dir_);
     std::ofstream(dir_ / "s.yaml") << "name: report-test\nscenario: default\nseeds: 6\naxes:\n"
