@@ -37,14 +37,7 @@ namespace {
 
 std::uint64_t allocations() { return allocation_count.load(std::memory_order_relaxed); }
 
-Thresholds band() {
-  Thresholds t;
-  for (FingerThresholds& f : t.finger) f = {20.0, 10.0, 15.0};
-  t.max_readjustments = 3;
-  t.torque_increment_nm = 0.02;
-  t.contact_floor_kpa = 1.0;
-  return t;
-}
+Thresholds band() { return fingerbench::core::testing::band_thresholds(); }
 
 // Slowly varying pressures between 12 and 28 kPa, out of phase per finger: the policy accepts,
 // readjusts and spends its increments, but never stops (steps are far below the change threshold

@@ -17,14 +17,7 @@ using Step = std::tuple<int, Action, Reason>;  // finger (0 = none), action, rea
 
 // Every finger: readjust below 20 kPa, stop below 10 kPa when increments are spent, stop on a
 // jump of more than 15 kPa; 3 increments of 0.02 N*m per planner step; contact from 1 kPa.
-Thresholds band() {
-  Thresholds t;
-  for (FingerThresholds& f : t.finger) f = {20.0, 10.0, 15.0};
-  t.max_readjustments = 3;
-  t.torque_increment_nm = 0.02;
-  t.contact_floor_kpa = 1.0;
-  return t;
-}
+Thresholds band() { return fingerbench::core::testing::band_thresholds(); }
 
 constexpr FingerValues kGood{25.0, 25.0, 25.0};
 

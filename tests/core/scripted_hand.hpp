@@ -11,6 +11,7 @@
 #include "fingerbench/core/events.hpp"
 #include "fingerbench/core/hand.hpp"
 #include "fingerbench/core/tactile.hpp"
+#include "fingerbench/core/thresholds.hpp"
 
 namespace fingerbench::core::testing {
 
@@ -109,4 +110,15 @@ class RecordingSink final : public EventSink {
   std::vector<Event> events;
 };
 
+// The thresholds most core tests share: every finger readjusts below 20 kPa, stops below 10 kPa
+// once increments are spent and on a jump of more than 15 kPa; 3 increments of 0.02 N*m per
+// planner step; contact from 1 kPa.
+inline fingerbench::core::Thresholds band_thresholds() {
+  fingerbench::core::Thresholds t;
+  for (fingerbench::core::FingerThresholds& f : t.finger) f = {20.0, 10.0, 15.0};
+  t.max_readjustments = 3;
+  t.torque_increment_nm = 0.02;
+  t.contact_floor_kpa = 1.0;
+  return t;
+}
 }  // namespace fingerbench::core::testing

@@ -18,14 +18,7 @@ using testing::ScriptedHand;
 
 constexpr double kPeriod = 1.0 / 30.0;
 
-Thresholds band() {
-  Thresholds t;
-  for (FingerThresholds& f : t.finger) f = {20.0, 10.0, 15.0};
-  t.max_readjustments = 3;
-  t.torque_increment_nm = 0.02;
-  t.contact_floor_kpa = 1.0;
-  return t;
-}
+Thresholds band() { return fingerbench::core::testing::band_thresholds(); }
 
 std::vector<MotorCounts> trajectory(std::size_t n) {
   std::vector<MotorCounts> out;

@@ -3,19 +3,14 @@
 
 #include <gtest/gtest.h>
 
+#include "scripted_hand.hpp"
+
 #include <limits>
 
 namespace fingerbench::core {
 namespace {
 
-Thresholds valid() {
-  Thresholds t;
-  for (FingerThresholds& f : t.finger) f = {20.0, 10.0, 15.0};
-  t.max_readjustments = 3;
-  t.torque_increment_nm = 0.02;
-  t.contact_floor_kpa = 1.0;
-  return t;
-}
+Thresholds valid() { return fingerbench::core::testing::band_thresholds(); }
 
 std::string error_of(const Thresholds& t) { return threshold_error(t); }
 
