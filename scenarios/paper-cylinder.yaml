@@ -23,8 +23,13 @@ hand:
   # Closing torque: gives 7-12 / 10-12 / 21 kPa on F1/F2/F3 after the lift, the paper's order
   # (12 / 6 / 39 kPa: F3 alone opposes F1 + F2, so it carries twice the force).
   grasp_torque_nm: 0.35
-  # The puck's torque ceiling: headroom for ~200 readjustments above the hold torque.
-  max_torque_nm: 5.0
+  # The drive's ceiling at the proximal joint: about 17 N at the fingertip (0.12 m lever), the
+  # order of the BH8's rated fingertip force (~15-20 N; fact sheet 1.7, an estimate). The task
+  # loop clips increments there: once F3 saturates, its readjustments no longer raise its
+  # squeeze, and the pressure of its contact, moving towards the fingertip, decays to the safety
+  # threshold (the paper's ending). With a 5 N*m ceiling F3 was held at ~20 kPa and the task
+  # ended on a pressure jump of F2 instead.
+  max_torque_nm: 2.0
 grasp:
   # The BH8-280's worm drives are not backdrivable: after the lift the fingers hold their place
   # (a stiff position hold with this torque ceiling) and the squeeze follows the position

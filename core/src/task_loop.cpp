@@ -10,6 +10,8 @@ TaskLoop::TaskLoop(Hand& hand, Policy& policy, std::span<const MotorCounts> traj
   if (!(config_.tactile_rate_hz > 0.0))
     throw std::invalid_argument("task: tactile_rate_hz must be > 0");
   if (!(config_.timeout_s > 0.0)) throw std::invalid_argument("task: timeout_s must be > 0");
+  if (!(config_.max_torque_nm > 0.0))
+    throw std::invalid_argument("task: max_torque_nm must be > 0");
   period_s_ = 1.0 / config_.tactile_rate_hz;
 }
 
@@ -60,10 +62,17 @@ bool TaskLoop::tick(double now_s) {
   }
   const Command cmd = policy_.tick(obs, events_);
   for (int f = 0; f < kFingerCount; ++f) {
-    const double delta = cmd.torque_delta_nm[static_cast<std::size_t>(f)];
+    const auto i = static_cast<std::size_t>(f);
+    double delta = cmd.torque_delta_nm[i];
     if (delta == 0.0) continue;
+    if (delta > 0.0) ++outcome_.readjustments[i];
+    const double headroom = config_.max_torque_nm - obs.torque_limit_nm[i];
+    if (delta > headroom) {
+      ++outcome_.saturated_increments[i];
+      delta = headroom;
+      if (delta <= 0.0) continue;
+    }
     hand_.increment_torque(f + 1, delta);
-    if (delta > 0.0) ++outcome_.readjustments[static_cast<std::size_t>(f)];
   }
   if (cmd.advance && outcome_.waypoints_done < trajectory_.size()) {
     hand_.command_positions(trajectory_[outcome_.waypoints_done]);

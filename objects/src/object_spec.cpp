@@ -16,6 +16,10 @@ const char* to_string(ShapeKind k) {
   return "?";
 }
 
+const std::vector<Primitive>& ObjectSpec::outer_surface() const {
+  return outer_shapes.empty() ? shapes : outer_shapes;
+}
+
 double ObjectSpec::total_mass_kg() const {
   double total = mass_kg;
   for (const InnerMass& m : inner_masses) total += m.mass_kg;

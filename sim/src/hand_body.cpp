@@ -353,7 +353,9 @@ bool HandBody::set_torque_limit(int finger, double torque_nm) {
                                 " N*m must be a finite number >= 0");
   }
   f.torque_limit_nm = std::min(torque_nm, config_.drive.max_torque_limit_nm);
-  return torque_nm <= config_.drive.max_torque_limit_nm;
+  // A limit raised exactly to the ceiling by increments may land an ulp above it.
+  constexpr double kRoundingNm = 1e-9;
+  return torque_nm <= config_.drive.max_torque_limit_nm + kRoundingNm;
 }
 
 double HandBody::torque_limit(int finger) const {

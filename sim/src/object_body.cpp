@@ -195,7 +195,7 @@ TableBody::TableBody(World& world, const TableConfig& config) : world_(world) {
   shape_ = std::make_unique<btBoxShape>(btVector3(config.half_extent_m, config.half_extent_m, h));
   btRigidBody::btRigidBodyConstructionInfo info(0.0, nullptr, shape_.get());
   btTransform t = btTransform::getIdentity();
-  t.setOrigin(btVector3(0.0, 0.0, config.top_z_m - h));
+  t.setOrigin(btVector3(config.centre_x_m, config.centre_y_m, config.top_z_m - h));
   info.m_startWorldTransform = t;
   info.m_friction = config.friction;
   body_ = std::make_unique<btRigidBody>(info);

@@ -185,13 +185,14 @@ ContactScene::ContactScene(const objects::ObjectSpec& object, const kin::HandGeo
     throw std::invalid_argument("planner: object size scale must be > 0 (got " +
                                 std::to_string(scale) + ")");
   }
-  if (object.shapes.empty()) {
+  const std::vector<objects::Primitive>& surface = object.outer_surface();
+  if (surface.empty()) {
     throw std::invalid_argument("planner: object '" + object.name + "' has no shapes");
   }
   Impl& m = *impl_;
   m.hand = hand;
-  for (std::size_t i = 0; i < object.shapes.size(); ++i) {
-    const objects::Primitive& p = object.shapes[i];
+  for (std::size_t i = 0; i < surface.size(); ++i) {
+    const objects::Primitive& p = surface[i];
     Eigen::Isometry3d pose = p.pose;
     pose.translation() *= scale;
     const double sphere_radius =

@@ -21,7 +21,7 @@ constexpr double kSphereSpreadRad = std::numbers::pi / 3.0;  // three fingers 12
 // cylinders and capsules) and its centre.
 Eigen::AlignedBox3d object_bounds(const objects::ObjectSpec& object) {
   Eigen::AlignedBox3d bounds;
-  for (const objects::Primitive& p : object.shapes) {
+  for (const objects::Primitive& p : object.outer_surface()) {
     Eigen::Vector3d half = Eigen::Vector3d::Zero();
     switch (p.kind) {
       case objects::ShapeKind::Box:
@@ -45,7 +45,8 @@ Eigen::AlignedBox3d object_bounds(const objects::ObjectSpec& object) {
 }
 
 bool is_sphere(const objects::ObjectSpec& object) {
-  return object.shapes.size() == 1 && object.shapes.front().kind == objects::ShapeKind::Sphere;
+  const std::vector<objects::Primitive>& surface = object.outer_surface();
+  return surface.size() == 1 && surface.front().kind == objects::ShapeKind::Sphere;
 }
 
 // Where the closing planes of the three fingers meet on the palm's y axis: F3 closes in x = 0,
@@ -70,13 +71,14 @@ bool open_fingers_clear(const ContactScene& scene, double spread_rad,
 
 }  // namespace
 
-PlanSetup default_setup(const objects::ObjectSpec& object, const kin::HandGeometry& hand) {
-  if (object.shapes.empty()) {
+PlanSetup default_setup(const objects::ObjectSpec& object, const kin::HandGeometry& hand,
+                        std::optional<double> spread_rad) {
+  if (object.outer_surface().empty()) {
     throw std::invalid_argument("planner: object '" + object.name + "' has no shapes");
   }
   PlanSetup setup;
   const bool sphere = is_sphere(object);
-  setup.spread_rad = sphere ? kSphereSpreadRad : 0.0;
+  setup.spread_rad = spread_rad.value_or(sphere ? kSphereSpreadRad : 0.0);
 
   // A standing object grasped from the side: its z (up on the table) along the palm's +x, so
   // F1 and F2 hold it at two heights and F3 opposes them, all wrapping its side.

@@ -86,6 +86,34 @@ std::vector<std::string> scenario_names() {
   return names;
 }
 
+const char* to_string(Presentation p) {
+  switch (p) {
+    case Presentation::Side:
+      return "side";
+    case Presentation::SideF3Up:
+      return "side-f3-up";
+    case Presentation::Top:
+      return "top";
+  }
+  return "?";
+}
+
+Eigen::Matrix3d presentation_rotation(Presentation p) {
+  Eigen::Matrix3d r;
+  switch (p) {
+    case Presentation::Side:  // palm x up, palm normal along world +x
+      r << 0, 0, 1, 0, -1, 0, 1, 0, 0;
+      break;
+    case Presentation::SideF3Up:  // palm y up, palm normal along world +x
+      r << 0, 0, 1, 1, 0, 0, 0, 1, 0;
+      break;
+    case Presentation::Top:  // palm normal down
+      r << 1, 0, 0, 0, -1, 0, 0, 0, -1;
+      break;
+  }
+  return r;
+}
+
 Scenario load_scenario(const std::string& name_or_path, std::span<const std::string> overrides) {
   std::filesystem::path path = name_or_path;
   if (path.extension() != ".yaml") {
@@ -144,6 +172,11 @@ Scenario load_scenario(const std::string& name_or_path, std::span<const std::str
     s.hand.layout = hand->enumeration<LayoutChoice>(
         "tactile_layout", {{"pps", LayoutChoice::Pps}, {"bh8-280", LayoutChoice::Bh8280}},
         LayoutChoice::Pps);
+    s.hand.presentation = hand->enumeration<Presentation>("presentation",
+                                                          {{"side", Presentation::Side},
+                                                           {"side-f3-up", Presentation::SideF3Up},
+                                                           {"top", Presentation::Top}},
+                                                          Presentation::Side);
     if (hand->has("spread_deg"))
       s.hand.spread_rad = hand->number("spread_deg", std::nullopt, {0.0, 180.0}) * kDegToRad;
     s.hand.grasp_torque_nm = hand->positive("grasp_torque_nm", s.hand.grasp_torque_nm);
@@ -214,6 +247,7 @@ Scenario load_scenario(const std::string& name_or_path, std::span<const std::str
     s.table.friction = table->non_negative("friction", s.table.friction);
     // A small half extent turns the table into a pedestal the fingers can reach past.
     s.table.half_extent_m = table->positive("half_extent_m", s.table.half_extent_m);
+    s.table.thickness_m = table->positive("thickness_m", s.table.thickness_m);
   }
   if (const auto task = root.optional_mapping("task")) {
     s.task.tactile_rate_hz = task->number("tactile_rate_hz", 30.0, {1.0, 1000.0});
@@ -287,6 +321,7 @@ nlohmann::json scenario_params_json(const Scenario& s) {
                         {"rebaseline_max", p.rebaseline_max},
                         {"centroid_shift_tactels", p.centroid_shift_tactels}};
   j["hand"] = {{"tactile_layout", s.hand.layout == LayoutChoice::Pps ? "pps" : "bh8-280"},
+               {"presentation", to_string(s.hand.presentation)},
                {"grasp_torque_nm", s.hand.grasp_torque_nm},
                {"breakaway_torque_nm", s.hand.breakaway_torque_nm},
                {"max_torque_nm", s.hand.max_torque_nm},
@@ -333,7 +368,8 @@ nlohmann::json scenario_params_json(const Scenario& s) {
                   {"gravity_mps2", vec3(s.physics.gravity_mps2)}};
   j["table"] = {{"enabled", s.table.enabled},
                 {"friction", s.table.friction},
-                {"half_extent_m", s.table.half_extent_m}};
+                {"half_extent_m", s.table.half_extent_m},
+                {"thickness_m", s.table.thickness_m}};
   j["task"] = {{"tactile_rate_hz", s.task.tactile_rate_hz},
                {"timeout_s", s.task.timeout_s},
                {"hold_time_s", s.task.hold_time_s},

@@ -171,9 +171,9 @@ PadPressureModel::PadPressureModel(const objects::ObjectSpec& object, const Comp
     throw std::invalid_argument("tactile model: layer fallback_sigma_m must be > 0");
   if (!(layer_.fallback_max_gap_m >= layer_.thickness_m))
     throw std::invalid_argument("tactile model: layer fallback_max_gap_m must be >= thickness_m");
-  if (object.shapes.empty())
+  if (object.outer_surface().empty())
     throw std::invalid_argument("tactile model: object '" + object.name + "' has no shapes");
-  for (const objects::Primitive& p : object.shapes)
+  for (const objects::Primitive& p : object.outer_surface())
     geometry_->parts.push_back(Geometry::make_part(p, object.name));
 }
 

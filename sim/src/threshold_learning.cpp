@@ -247,6 +247,7 @@ class Learner {
           ++set.stops;
           break;
         case TrialOutcome::Timeout:
+        case TrialOutcome::Fault:
           ++set.timeouts;
           break;
         case TrialOutcome::Dropped:

@@ -28,7 +28,7 @@ namespace kin = core::kinematics;
 // their corners), so that the table can be put right under the object.
 double lowest_point_z(const objects::ObjectSpec& object, const Eigen::Isometry3d& pose) {
   double lowest = std::numeric_limits<double>::infinity();
-  for (const objects::Primitive& p : object.shapes) {
+  for (const objects::Primitive& p : object.outer_surface()) {
     const Eigen::Isometry3d w = pose * p.pose;
     const double cz = w.translation().z();
     const Eigen::Vector3d axis = w.linear().col(2);
@@ -138,6 +138,8 @@ const char* to_string(TrialOutcome o) {
       return "dropped";
     case TrialOutcome::Timeout:
       return "timeout";
+    case TrialOutcome::Fault:
+      return "fault";
   }
   return "?";
 }
@@ -173,15 +175,11 @@ TrialResult run_trial(const TrialRequest& request) {
   hand_config.drive.breakaway_torque_nm = s.hand.breakaway_torque_nm;
   hand_config.drive.max_torque_limit_nm = s.hand.max_torque_nm;
   hand_config.drive.stiffness_nm_per_rad = s.hand.stiffness_nm_per_rad;
-  // The arm presents the hand from the side, as in the paper's set-up: the palm normal horizontal
-  // (world +x) and the palm's x axis up, so a standing object (whose z the planner puts along the
-  // palm's x) stands on the table between the fingers and gravity pulls along the palm's -x.
   hand_config.mount = Eigen::Isometry3d::Identity();
-  hand_config.mount.linear() << 0, 0, 1, 0, -1, 0, 1, 0, 0;
+  hand_config.mount.linear() = presentation_rotation(s.hand.presentation);
   hand_config.mount.translation() = Eigen::Vector3d(0.0, 0.0, 0.25);
   const auto planner_start = std::chrono::steady_clock::now();
-  PlanSetup setup = default_setup(s.object, hand_config.geometry);
-  if (s.hand.spread_rad) setup.spread_rad = *s.hand.spread_rad;
+  PlanSetup setup = default_setup(s.object, hand_config.geometry, s.hand.spread_rad);
   if (s.grasp.object_in_palm_m) setup.object_pose.translation() = *s.grasp.object_in_palm_m;
   if (s.path) setup.path = *s.path;
   PlannerOptions planner_options;
@@ -200,6 +198,8 @@ TrialResult run_trial(const TrialRequest& request) {
   scene_config.object = s.object;
   scene_config.object_pose = hand_config.mount * setup.object_pose;
   scene_config.table.top_z_m = lowest_point_z(s.object, scene_config.object_pose);
+  scene_config.table.centre_x_m = scene_config.object_pose.translation().x();
+  scene_config.table.centre_y_m = scene_config.object_pose.translation().y();
   Scene scene(scene_config);
   SimHandConfig sim_hand_config;
   sim_hand_config.layout = s.hand.layout == LayoutChoice::Pps ? core::TactileLayout::pps_robotouch()
@@ -241,8 +241,18 @@ TrialResult run_trial(const TrialRequest& request) {
   grasp.object_pose = s.plan_from_measured_pose
                           ? scene.hand().palm_pose().inverse() * scene.object_pose()
                           : setup.object_pose;
+  // An object the hand did not lift is not planned for (the planner, starting from where it
+  // lies, would rightly find no grasp): the trial is a drop, with no task.
+  const bool held_after_lift = !left_behind && scene.any_finger_touching();
   const auto plan_start = std::chrono::steady_clock::now();
-  const Plan plan = plan_path(s.object, grasp, setup.path, planner_options, s.planner_errors);
+  const Plan plan = held_after_lift
+                        ? plan_path(s.object, grasp, setup.path, planner_options, s.planner_errors)
+                        : Plan{{PlanWaypoint{grasp.counts, grasp.object_pose, {}, {}}},
+                               0,
+                               true,
+                               "not planned: the object was not lifted",
+                               0,
+                               0.0};
   planner_wall_s +=
       std::chrono::duration<double>(std::chrono::steady_clock::now() - plan_start).count();
   const int planned_steps = std::max(1, plan.planned_steps);
@@ -256,6 +266,7 @@ TrialResult run_trial(const TrialRequest& request) {
   core::TaskConfig task_config;
   task_config.tactile_rate_hz = s.task.tactile_rate_hz;
   task_config.timeout_s = s.task.timeout_s;
+  task_config.max_torque_nm = s.hand.max_torque_nm;
   const double task_start_s = scene.time_s();
   recorder.begin_task();
   const auto held_after_tick = [&](const core::TaskOutcome& so_far) {
@@ -266,8 +277,11 @@ TrialResult run_trial(const TrialRequest& request) {
     return !dropped_now;
   };
   TaskPhase phase{scene, hand, *policy, trajectory, recorder, task_config, held_after_tick};
-  const TaskPhaseResult task =
-      request.task_driver ? request.task_driver(phase) : run_task_phase_simulated(phase);
+  TaskPhaseResult task;
+  if (!held_after_lift)
+    task.dropped = true;
+  else
+    task = request.task_driver ? request.task_driver(phase) : run_task_phase_simulated(phase);
   bool dropped = task.dropped || left_behind;
   const double task_end_s = scene.time_s();
   const core::TaskOutcome& outcome = task.outcome;
@@ -297,6 +311,9 @@ TrialResult run_trial(const TrialRequest& request) {
         break;
       case core::TaskEnd::PressureChangeStop:
         r.outcome = TrialOutcome::PressureChangeStop;
+        break;
+      case core::TaskEnd::Fault:
+        r.outcome = TrialOutcome::Fault;
         break;
       default:
         r.outcome = TrialOutcome::Timeout;

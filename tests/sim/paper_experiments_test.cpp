@@ -2,11 +2,11 @@
 // decision events. Each scenario runs once per policy (cached in the fixture) and every assertion
 // about it shares that run.
 //
-// Status (see the report in the issue): the cylinder reproduces the early F1/F2 readjustments,
-// F3's later ones and the open-loop drop, but ends on an F2 pressure change instead of F3 weak
-// contact; the sphere and box grasps do not hold yet (the sphere is not grasped with the hand
-// presented from the side over the table; the box is left on the table). Those checks are
-// DISABLED_ until the scenes grasp; they state the paper's outcomes and must not be weakened.
+// Status: the cylinder reproduces the early F1/F2 readjustments, F3's later ones, the F3 weak-
+// contact stop before the end and the open-loop drop; the sphere and box grasps do not hold yet
+// (the sphere is not grasped with the hand presented from the side over the table; the box is left
+// on the table). Those checks are DISABLED_ until the scenes grasp; they state the paper's outcomes
+// and must not be weakened.
 #include <cmath>
 #include <limits>
 #include <map>
@@ -67,7 +67,7 @@ TEST_F(PaperExperiments, CylinderHoldsWithThePaperPolicy) {
   EXPECT_NE(j["outcome"], "dropped");
 }
 
-TEST_F(PaperExperiments, DISABLED_CylinderStopsOnF3WeakContactBeforeTheEnd) {
+TEST_F(PaperExperiments, CylinderStopsOnF3WeakContactBeforeTheEnd) {
   const auto j = summary("paper-cylinder", "paper");
   EXPECT_EQ(j["outcome"], "weak_contact_stop");
   EXPECT_EQ(j["stop_finger"], 3);

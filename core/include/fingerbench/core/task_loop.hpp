@@ -4,6 +4,7 @@
 // can step it by hand (a simulator interleaving physics, a test); run_task() paces it with a clock.
 #include <cstddef>
 #include <cstdint>
+#include <limits>
 #include <span>
 
 #include "fingerbench/core/events.hpp"
@@ -16,6 +17,11 @@ namespace fingerbench::core {
 struct TaskConfig {
   double tactile_rate_hz = 30.0;
   double timeout_s = 600.0;  // task time (from start) after which the outcome is Timeout
+  // The drive's torque ceiling. A policy's increment that would raise a finger's limit above it
+  // is clipped to the ceiling (the rest counted in TaskOutcome::saturated_increments), so the
+  // hand never receives a command it must refuse: a saturated finger can no longer be
+  // readjusted, which is how a real finger's pressure decays past what torque can recover.
+  double max_torque_nm = std::numeric_limits<double>::infinity();
 };
 
 enum class TaskEnd : std::uint8_t {
@@ -37,6 +43,8 @@ struct TaskOutcome {
   std::size_t waypoints_done = 0;
   std::uint64_t ticks = 0;
   std::array<std::uint32_t, kFingerCount> readjustments{};  // torque increments per finger
+  // Increments clipped (partly or wholly) at TaskConfig::max_torque_nm.
+  std::array<std::uint32_t, kFingerCount> saturated_increments{};
 };
 
 class TaskLoop {

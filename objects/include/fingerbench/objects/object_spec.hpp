@@ -56,6 +56,10 @@ struct ObjectSpec {
   // For a hollow object: the unexpanded outer box or cylinder (exact for FCL), not the plates.
   std::vector<Primitive> outer_shapes;
   double total_mass_kg() const;  // shell + inner masses
+  // What touches the fingers: outer_shapes when given, else shapes. Geometry queries (planner,
+  // tactile pads, placement) use it, so a hollow object's plates never show their inner faces or
+  // the seams between them.
+  const std::vector<Primitive>& outer_surface() const;
 };
 
 }  // namespace fingerbench::objects

@@ -26,6 +26,8 @@ struct PhysicsConfig {
 struct TableConfig {
   bool enabled = true;
   double top_z_m = 0.0;
+  double centre_x_m = 0.0;  // world position of the top's centre
+  double centre_y_m = 0.0;
   double half_extent_m = 0.5;  // square top, half side
   double thickness_m = 0.05;
   // Bullet multiplies the two bodies' coefficients: table-object μ = friction × object friction.

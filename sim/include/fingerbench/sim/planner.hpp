@@ -17,6 +17,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -188,7 +189,10 @@ struct PlanSetup {
   double spread_rad = 0.0;
   ObjectPath path;
 };
+// `spread_rad`: the spread to grasp with (default: 60 deg for a sphere, 0 otherwise); the object's
+// place between the fingers and the path's length follow from it.
 PlanSetup default_setup(const objects::ObjectSpec& object,
-                        const core::kinematics::HandGeometry& hand = {});
+                        const core::kinematics::HandGeometry& hand = {},
+                        std::optional<double> spread_rad = std::nullopt);
 
 }  // namespace fingerbench::sim

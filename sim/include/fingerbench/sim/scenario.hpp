@@ -24,9 +24,18 @@
 namespace fingerbench::sim {
 
 enum class LayoutChoice { Pps, Bh8280 };
+// How the arm presents the hand to the object on the table. Side: palm normal horizontal, the
+// palm's x up (a standing object between F1/F2 and F3, F1 below F2, as in the paper's cylinder
+// task). SideF3Up: palm normal horizontal, the palm's y up (F3 above, F1 and F2 level; at a 60 deg
+// spread no finger closes towards the table). Top: palm down, the fingers wrap the upper half.
+enum class Presentation { Side, SideF3Up, Top };
+const char* to_string(Presentation p);
+// The palm's axes in the world (columns) for a presentation.
+Eigen::Matrix3d presentation_rotation(Presentation p);
 
 struct HandSetup {
   LayoutChoice layout = LayoutChoice::Pps;
+  Presentation presentation = Presentation::Side;
   std::optional<double> spread_rad;    // default: the planner's default for the object
   double grasp_torque_nm = 0.35;       // torque limit of every finger while closing and lifting
   double breakaway_torque_nm = 1.5;    // TorqueSwitch threshold at the proximal joint

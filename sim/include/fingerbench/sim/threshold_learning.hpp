@@ -86,8 +86,8 @@ struct SetRecord {
   int trials = 0;    // run (a set ends at its first failing trial)
   int failures = 0;  // 0 or 1
   int completed = 0;
-  int stops = 0;  // weak_contact_stop or pressure_change_stop
-  int timeouts = 0;
+  int stops = 0;     // weak_contact_stop or pressure_change_stop
+  int timeouts = 0;  // timeouts and hand faults: the task did not end by the policy
   double max_slip_mm = 0.0;
   std::string first_failure;  // "manipulation seed N: dropped", empty when none
 };

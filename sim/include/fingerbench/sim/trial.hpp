@@ -23,7 +23,8 @@ namespace fingerbench::sim {
 class Scene;
 class SimHand;
 
-enum class TrialOutcome { Completed, WeakContactStop, PressureChangeStop, Dropped, Timeout };
+// Fault: the hand reported a fault (e.g. a value out of range) and the task ended safely.
+enum class TrialOutcome { Completed, WeakContactStop, PressureChangeStop, Dropped, Timeout, Fault };
 const char* to_string(TrialOutcome o);  // "completed", "weak_contact_stop", ...
 
 struct TrialMetrics {
