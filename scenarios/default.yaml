@@ -13,5 +13,18 @@ thresholds:
   contact_floor_kpa: 1.0
 hand:
   grasp_torque_nm: 0.35
+  # The drive's ceiling, as in paper-cylinder.yaml (about 17 N at the fingertip, an estimate).
+  max_torque_nm: 2.0
+grasp:
+  # The worm drives hold their place after the lift (paper-cylinder.yaml says why).
+  hold_torque_nm: 0.8
+tactile:
+  # The pads' compliant cover, as in the paper scenarios (estimate).
+  layer_thickness_mm: 3
+  layer_exponent: 0.5
+path:
+  # The planner's default path for the object, executed over 20 s (at one 1 mm waypoint per
+  # frame, 30 mm/s, every policy dropped the tin within two waypoints).
+  steps: 600
 task:
   timeout_s: 60

@@ -214,7 +214,11 @@ Scenario load_scenario(const std::string& name_or_path, std::span<const std::str
     p.max_step_rad = path_map->positive("plan_step_deg", p.max_step_rad / kDegToRad) * kDegToRad;
     if (p.rotation_rad != 0.0 && p.rotation_axis.norm() == 0.0)
       path_map->get("axis").fail("must not be zero when rotate_deg is set");
-    s.path = p;
+    // Only `steps` (how slowly to execute) keeps the planner's default path for the object.
+    const bool motion_given = path_map->has("translate_m") || path_map->has("rotate_deg") ||
+                              path_map->has("spread_delta_deg") || path_map->has("axis") ||
+                              path_map->has("plan_step_mm") || path_map->has("plan_step_deg");
+    if (motion_given) s.path = p;
   }
   if (const auto planner = root.optional_mapping("planner")) {
     s.planner_errors.bias_counts = planner->number("bias_counts", 0.0);
