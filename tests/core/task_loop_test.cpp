@@ -82,6 +82,37 @@ TEST(TaskLoop, ReadjustmentsRaiseTheHandsTorqueAndAreCountedPerFinger) {
   EXPECT_EQ(out.ticks, 6u);  // advance, 3 readjustment frames, accept + advance, complete
 }
 
+TEST(TaskLoop, IncrementsAreClippedAtTheTorqueCeilingAndCountedAsSaturated) {
+  ScriptedHand hand;
+  // F2 would need 0.16 N*m to reach its readjustment threshold; the ceiling is 0.13 N*m.
+  hand.follow_torque({25.0, 15.0, 25.0}, 100.0);
+  PaperPolicy policy(band());
+  RecordingSink sink;
+  const auto path = trajectory(2);
+  TaskConfig config;
+  config.max_torque_nm = 0.13;
+  TaskLoop loop(hand, policy, path, sink, config);
+  loop.start(0.0);
+  run(loop);
+  const TaskOutcome& out = loop.outcome();
+  // 0.10 -> 0.12 is applied whole, the next increment only up to 0.13, the rest not at all.
+  EXPECT_NEAR(hand.torque_limit(2), 0.13, 1e-12);
+  EXPECT_LE(hand.torque_limit(2), 0.13 + 1e-15);
+  EXPECT_GT(out.saturated_increments[1], 0u);
+  EXPECT_EQ(out.readjustments[1] - out.saturated_increments[1], 1u);
+  EXPECT_EQ(out.saturated_increments[0] + out.saturated_increments[2], 0u);
+  EXPECT_LT(hand.pressure_kpa(2), 20.0);  // the saturated finger stays below its threshold
+}
+
+TEST(TaskLoop, RejectsANonPositiveTorqueCeiling) {
+  ScriptedHand hand;
+  PaperPolicy policy(band());
+  RecordingSink sink;
+  TaskConfig config;
+  config.max_torque_nm = 0.0;
+  EXPECT_THROW(TaskLoop(hand, policy, trajectory(1), sink, config), std::invalid_argument);
+}
+
 TEST(TaskLoop, WeakContactStopNamesTheFingerAndStopsCommanding) {
   ScriptedHand hand;
   hand.set_pressures({25.0, 9.0, 25.0});  // F2 below safety, and increments will not help

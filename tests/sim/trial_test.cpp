@@ -76,6 +76,19 @@ TEST(TrialTest, SummaryHasEveryRequiredField) {
   EXPECT_EQ(j["object"], "tin");
 }
 
+TEST(TrialTest, AnObjectTheHandDoesNotLiftIsDroppedWithoutATask) {
+  // Fingers closed with almost no torque leave the tin standing on the table.
+  TrialRequest r;
+  r.scenario = "paper-cylinder";
+  r.overrides = {{"hand.grasp_torque_nm", "0.001"}, {"grasp.hold_torque_nm", "0"}};
+  const fb::sim::TrialResult result = fb::sim::run_trial(r);
+  EXPECT_EQ(result.outcome, fb::sim::TrialOutcome::Dropped);
+  EXPECT_EQ(result.params["plan"]["waypoints_executed"], 0);
+  EXPECT_EQ(result.metrics.readjustments, (std::array<int, 3>{0, 0, 0}));
+  EXPECT_NE(result.params["plan"]["truncation"].get<std::string>().find("not lifted"),
+            std::string::npos);
+}
+
 TEST(TrialTest, InvalidValuesNameTheirKey) {
   EXPECT_NE(load_error({"no_such_key=1"}).find("no_such_key"), std::string::npos);
   EXPECT_NE(load_error({"hand.grasp_torque_nm=nan"}).find("grasp_torque_nm"), std::string::npos);
