@@ -3,19 +3,32 @@
 // hand on the object and lifts it; then, instead of the simulator's task loop, the emulator serves
 // the bus until Ctrl-C, stepping the physics to the bus time of every request. A host (`fingerbench
 // hw run|loop-timing --can IFACE`) then drives the simulated hand through the Puck protocol.
+//
+// The physics runs on its own thread (hw::BusTimeHandModel), so the pucks answer at once from the
+// last finished step. Nothing in the serving loop waits without a bound: each bus wait is at
+// most 10 ms, at most 64 frames are answered before the stop flag is checked again, and Ctrl-C
+// works from the start (see restore_default_stop_signals).
 #include <chrono>
 #include <cstdio>
+#include <filesystem>
+#include <fstream>
 #include <string>
 #include <string_view>
 #include <vector>
 
 #include "args.hpp"
 #include "commands.hpp"
+#include "fingerbench/hw/bus_time_hand_model.hpp"
 #include "fingerbench/hw/puck_emulator.hpp"
 #include "fingerbench/hw/rt_loop.hpp"
 #include "fingerbench/hw/sim_hand_model.hpp"
 #include "fingerbench/hw/socketcan_bus.hpp"
+#include "fingerbench/io/files.hpp"
+#include "fingerbench/io/thresholds_file.hpp"
+#include "fingerbench/io/trajectory.hpp"
+#include "fingerbench/sim/scenario.hpp"
 #include "fingerbench/sim/scene.hpp"
+#include "fingerbench/sim/sim_hand.hpp"
 #include "fingerbench/sim/trial.hpp"
 
 namespace fingerbench::cli {
@@ -87,52 +100,96 @@ void apply_fault(const std::string& spec, hw::PuckFaults& f) {
     throw UsageError("--fault: unknown kind '" + kind + "' (see --help)");
 }
 
+// Frames answered back to back before the stop flag is checked again (a flood on the bus must
+// not hide a Ctrl-C).
+constexpr int kMaxFramesBetweenChecks = 64;
+// The longest single wait on a quiet bus.
+constexpr std::chrono::microseconds kMaxBusWait{10000};
+
+// The files a host needs to run the trial's own task against this emulator (`fingerbench hw run
+// $(cat DIR/host-options)`): the planned trajectory, the scenario's thresholds, and the options
+// that make the host's torques mean what the simulated hand's do.
+void write_task_files(const std::filesystem::path& dir, const sim::TaskPhase& phase,
+                      const core::Thresholds& thresholds, const std::string& policy) {
+  std::filesystem::create_directories(dir);
+  io::write_trajectory(dir / "trajectory.csv", phase.trajectory);
+  io::write_thresholds_file(dir / "thresholds.yaml", thresholds);
+  const sim::FingerDriveConfig& drive = phase.scene.hand().config().drive;
+  char text[400];
+  std::snprintf(text, sizeof text,
+                "--trajectory %s --thresholds %s --policy %s --torque %.6g --torque-ceiling %.6g "
+                "--stiffness %.6g --timeout %.6g --safe idle\n",
+                (dir / "trajectory.csv").c_str(), (dir / "thresholds.yaml").c_str(), policy.c_str(),
+                phase.hand.torque_limit(1), drive.max_torque_limit_nm, drive.stiffness_nm_per_rad,
+                phase.config.timeout_s);
+  const std::filesystem::path path = dir / "host-options";
+  const std::filesystem::path tmp = dir / "host-options.tmp";
+  {
+    std::ofstream out(tmp, std::ios::trunc);
+    out << text;
+    if (!out) throw io::FileError(tmp.string() + ": write failed");
+  }
+  std::filesystem::rename(tmp, path);
+}
+
 // Serves the bus from the grasped, lifted scene until Ctrl-C (or the interface goes away).
 class EmulatorServer {
  public:
   EmulatorServer(std::string iface, hw::PuckFaults faults, std::uint64_t fault_after)
       : iface_(std::move(iface)), faults_(faults), fault_after_(fault_after) {}
 
+  // Where to write the task files (empty: none), and what to put in them.
+  void set_task_out(std::filesystem::path dir, core::Thresholds thresholds, std::string policy) {
+    task_out_ = std::move(dir);
+    thresholds_ = std::move(thresholds);
+    policy_ = std::move(policy);
+  }
+
   sim::TaskPhaseResult serve(sim::TaskPhase& phase) {
+    if (!task_out_.empty()) write_task_files(task_out_, phase, thresholds_, policy_);
     hw::SimHandModel model(phase.scene, phase.hand);
-    hw::PuckEmulator emulator(model);
+    const double sim_origin_s = phase.scene.time_s();
+    const auto wall_origin = Clock::now();
+    model.set_time_source([&] {
+      return sim_origin_s + std::chrono::duration<double>(Clock::now() - wall_origin).count();
+    });
+    sim::TaskPhaseResult result;
+    const double period_s = 1.0 / phase.config.tactile_rate_hz;
+    double next_check_s = sim_origin_s + period_s;
+    // The trial's per-tick bookkeeping and drop check, at the tactile rate of simulated time
+    // (on the physics thread, the only one that touches the scene).
+    const auto after_step = [&] {
+      if (phase.scene.time_s() < next_check_s) return;
+      next_check_s += period_s;
+      if (!result.dropped && !phase.after_tick(result.outcome)) {
+        result.dropped = true;
+        std::printf("hand-emu: the object dropped at t = %.3f s\n", phase.scene.time_s());
+        std::fflush(stdout);
+      }
+    };
+    hw::BusTimeHandModel hand(model, after_step);
+    hw::PuckEmulator emulator(hand);
     hw::SocketCanBus bus(iface_);
     emulator.set_bus_off_hook([&] {
       if (!hw::send_bus_off_error_frame(bus))
         std::fprintf(stderr, "hand-emu: the kernel refused the bus-off error frame\n");
     });
     emulator.schedule_faults(fault_after_, faults_);
-    const double sim_origin_s = phase.scene.time_s();
-    const auto wall_origin = Clock::now();
-    model.set_time_source([&] {
-      return sim_origin_s + std::chrono::duration<double>(Clock::now() - wall_origin).count();
-    });
     hw::StopSignalGuard guard;  // before announcing: a Ctrl-C from then on is never lost
     std::printf("hand-emu: serving pucks 11..14 on %s (object %s); Ctrl-C to stop\n",
                 iface_.c_str(), phase.scene.object().spec().name.c_str());
     std::fflush(stdout);
-    sim::TaskPhaseResult result;
-    const double period_s = 1.0 / phase.config.tactile_rate_hz;
-    double next_check_s = sim_origin_s + period_s;
     while (!guard.stop_requested()) {
-      // Answer every waiting frame before the physics moves on: a step can take milliseconds
-      // on a slow machine, longer than the host's read window.
-      hw::RecvStatus s = emulator.serve(bus, std::chrono::milliseconds(10));
-      while (s == hw::RecvStatus::Frame) s = emulator.serve(bus, std::chrono::microseconds(0));
+      hw::RecvStatus s = emulator.serve(bus, kMaxBusWait);
+      for (int n = 0; s == hw::RecvStatus::Frame && n < kMaxFramesBetweenChecks; ++n)
+        s = emulator.serve(bus, std::chrono::microseconds(0));
       if (s == hw::RecvStatus::Closed) {
         std::fprintf(stderr, "hand-emu: %s went away\n", iface_.c_str());
         break;
       }
-      model.advance();  // keep the physics in pace while the bus is quiet
-      if (phase.scene.time_s() >= next_check_s) {
-        next_check_s += period_s;
-        if (!result.dropped && !phase.after_tick(result.outcome)) {
-          result.dropped = true;
-          std::printf("hand-emu: the object dropped at t = %.3f s\n", phase.scene.time_s());
-          std::fflush(stdout);
-        }
-      }
     }
+    hand.stop();
+    model.set_time_source({});  // the trial's own clock steps the scene from here
     std::printf(
         "hand-emu: %llu host frames handled, %llu replies dropped, %llu delayed; physics at "
         "%.3f s, %.3f s behind the bus\n",
@@ -147,6 +204,9 @@ class EmulatorServer {
   std::string iface_;
   hw::PuckFaults faults_;
   std::uint64_t fault_after_;
+  std::filesystem::path task_out_;
+  core::Thresholds thresholds_{};
+  std::string policy_;
 };
 
 }  // namespace
@@ -164,6 +224,9 @@ int run_hand_emu(int argc, char** argv) {
   p.repeated("--fault", "KIND[:PUCK[:N]]", "inject a fault (repeatable; see below)");
   p.option("--fault-after", "FRAMES", "host frames to handle before the faults start",
            std::string("0"));
+  p.option("--task-out", "DIR",
+           "write the trial's task for a host: DIR/trajectory.csv, DIR/thresholds.yaml and\n"
+           "DIR/host-options (`fingerbench hw run --can IFACE $(cat DIR/host-options)`)");
   p.epilog(
       "Faults (PUCK = F1, F2, F3, spread or 11..14):\n"
       "  silent:PUCK  drop-positions:PUCK  drop-tactile:PUCK  corrupt-tactile:PUCK\n"
@@ -171,6 +234,9 @@ int run_hand_emu(int argc, char** argv) {
       "  corrupt-positions:PUCK:N (the next N position replies)  bus-off\n"
       "The pads are the BH8-280's own (hand.tactile_layout is set to bh8-280).\n");
   const Args args = p.parse(argc, argv);
+  // Started with `&` from a script, SIGINT arrives ignored; the set-up (close, lift: seconds)
+  // has nothing to leave safe, so Ctrl-C must end it, and the serving loop's guard takes over.
+  hw::restore_default_stop_signals();
 
   hw::PuckFaults faults;
   for (const std::string& spec : args.all("--fault")) apply_fault(spec, faults);
@@ -191,6 +257,12 @@ int run_hand_emu(int argc, char** argv) {
   }
   request.overrides.emplace_back("hand.tactile_layout", "bh8-280");
   EmulatorServer server(args.get("--can"), faults, static_cast<std::uint64_t>(after));
+  if (const auto dir = args.find("--task-out")) {
+    std::vector<std::string> texts;
+    for (const auto& [k, v] : request.overrides) texts.push_back(k + "=" + v);
+    const sim::Scenario scenario = sim::load_scenario(request.scenario, texts);
+    server.set_task_out(*dir, scenario.thresholds, scenario.policy);
+  }
   request.task_driver = [&](sim::TaskPhase& phase) { return server.serve(phase); };
   const sim::TrialResult r = sim::run_trial(request);
   std::printf("hand-emu: object %s after the hold: %s\n", r.object.c_str(),

@@ -2,6 +2,7 @@
 // --emulate): `hw run` runs a task through a policy on the hand, `hw replay` decodes a candump
 // log and replays its tactile frames through a policy offline, `hw loop-timing` measures the
 // 30 Hz loop and the bus load.
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <iostream>
@@ -86,17 +87,42 @@ class BusSetup {
   std::ofstream log_file_;
 };
 
+// The default read window, in ms as the option takes it (BarrettHandConfig::read_timeout).
+std::string default_read_window_ms() {
+  const auto us = hw::BarrettHandConfig{}.read_timeout.count();
+  char text[32];
+  std::snprintf(text, sizeof text, "%g", static_cast<double>(us) / 1000.0);
+  return text;
+}
+
 void add_bus_options(ArgParser& p) {
   p.option("--can", "IFACE", "SocketCAN interface of the hand (can0, vcan0)");
   p.flag("--emulate", "use the in-process puck emulator (static hand) instead of --can");
   p.option("--log", "FILE", "write every frame sent and received as a candump log");
   p.flag("--no-home", "skip HI (the hand is already initialised)");
   p.flag("--no-rt", "do not ask for SCHED_FIFO and locked memory");
+  p.option("--read-window", "MS",
+           "longest wait per cycle for the positions and pads (ms, below the period); the\n"
+           "default suits a real hand, a slow emulator (qemu guest) needs more",
+           default_read_window_ms());
 }
 
-hw::BarrettHandConfig hand_config(const Args& args) {
+// Finite and > 0, else a UsageError naming the option.
+double positive(const Args& args, const char* option) {
+  const double v = args.number(option);
+  if (!(v > 0.0) || !std::isfinite(v))
+    throw UsageError(std::string(option) + " must be a positive number");
+  return v;
+}
+
+hw::BarrettHandConfig hand_config(const Args& args, double rate_hz) {
   hw::BarrettHandConfig c;
   c.initialise = !args.flag("--no-home");
+  const double window_ms = positive(args, "--read-window");
+  if (window_ms >= 1000.0 / rate_hz)
+    throw UsageError("--read-window " + args.get("--read-window") + " ms must be shorter than " +
+                     "the loop period (" + std::to_string(1000.0 / rate_hz) + " ms)");
+  c.read_timeout = std::chrono::microseconds(std::llround(window_ms * 1000.0));
   if (args.flag("--emulate")) c.wake_settle = std::chrono::milliseconds(0);
   if (const auto safe = args.find("--safe")) {
     if (*safe == "idle")
@@ -106,6 +132,23 @@ hw::BarrettHandConfig hand_config(const Args& args) {
   }
   return c;
 }
+
+// Starts the hand; false when Ctrl-C interrupted the start-up (the position loop was not entered
+// yet, so nothing the task would command needs undoing).
+bool start_hand(hw::BarrettHand& hand, const hw::StopSignalGuard& guard) {
+  hand.set_stop_flag(&guard.flag());
+  try {
+    hand.start();
+  } catch (const hw::StartupInterrupted& e) {
+    std::printf("interrupted: %s\n", e.what());
+    return false;
+  }
+  hand.set_stop_flag(nullptr);
+  return true;
+}
+
+// The exit status of a command stopped by Ctrl-C (128 + SIGINT, as a shell reports it).
+constexpr int kInterruptedStatus = 130;
 
 void print_realtime(const hw::RtSetup& rt) {
   std::printf("realtime: %s; %s\n", rt.fifo_note.c_str(), rt.lock_note.c_str());
@@ -133,23 +176,36 @@ int hw_run(int argc, char** argv) {
   p.option("--safe", "ACTION", "at the end: hold (position, safe torque) or idle",
            std::string("hold"));
   p.option("--timeout", "S", "task timeout in seconds", std::string("600"));
+  p.option("--torque", "NM", "finger torque limit at the start (N*m at the proximal joint)",
+           std::to_string(hw::BarrettHandConfig{}.initial_torque_nm));
+  p.option("--torque-ceiling", "NM", "a torque request above it ends the task (fault)",
+           std::to_string(hw::BarrettHandConfig{}.torque_ceiling_nm));
+  p.option("--stiffness", "NM_PER_RAD",
+           "position-loop stiffness: a torque increment d also moves the target by d/stiffness",
+           std::to_string(hw::BarrettHandConfig{}.position_stiffness_nm_per_rad));
   const Args args = p.parse(argc, argv);
+  hw::restore_default_stop_signals();
   const core::Thresholds thresholds = io::read_thresholds_file(args.get("--thresholds"));
   const auto policy = core::make_policy(args.get("--policy"), thresholds);
   const io::Trajectory trajectory = io::read_trajectory(args.get("--trajectory"));
 
-  BusSetup setup(args, 0.0);
-  hw::BarrettHand hand(setup.bus(), hand_config(args));
-  hand.start();
   core::TaskConfig task;
-  task.timeout_s = args.number("--timeout");
+  task.timeout_s = positive(args, "--timeout");
+  hw::BarrettHandConfig config = hand_config(args, task.tactile_rate_hz);
+  config.initial_torque_nm = positive(args, "--torque");
+  config.torque_ceiling_nm = positive(args, "--torque-ceiling");
+  config.position_stiffness_nm_per_rad = positive(args, "--stiffness");
+  BusSetup setup(args, 0.0);
+  hw::BarrettHand hand(setup.bus(), config);
+  hw::StopSignalGuard guard;  // before start(): a Ctrl-C during the start-up is not lost
+  if (!start_hand(hand, guard)) return kInterruptedStatus;
   hw::RtConfig rt;
   rt.realtime = !args.flag("--no-rt");
   core::NullEventSink events;
-  hw::StopSignalGuard guard;
   const hw::HwRunResult r =
       hw::run_hw_task(hand, *policy, trajectory, events, task, rt, &guard.flag());
   print_realtime(r.realtime);
+  std::printf("read window %.1f ms\n", static_cast<double>(config.read_timeout.count()) / 1000.0);
   print_outcome(r.outcome, r.interrupted);
   std::fputs(hw::format_timing_table(r.timing).c_str(), stdout);
   setup.commit_log();
@@ -184,18 +240,24 @@ int hw_loop_timing(int argc, char** argv) {
   p.option("--rate", "HZ", "loop rate", std::string("30"));
   p.option("--cycles", "N", "cycles to run", std::string("300"));
   const Args args = p.parse(argc, argv);
-  BusSetup setup(args, 20.0);
-  hw::BarrettHand hand(setup.bus(), hand_config(args));
-  hand.start();
+  hw::restore_default_stop_signals();
   hw::RtConfig rt;
   rt.realtime = !args.flag("--no-rt");
-  rt.rate_hz = args.number("--rate");
-  rt.max_cycles = static_cast<std::uint64_t>(args.integer("--cycles"));
+  rt.rate_hz = positive(args, "--rate");
+  const std::int64_t cycles = args.integer("--cycles");
+  if (cycles <= 0) throw UsageError("--cycles must be > 0");
+  rt.max_cycles = static_cast<std::uint64_t>(cycles);
   rt.reserve_cycles = static_cast<std::size_t>(rt.max_cycles);
+  const hw::BarrettHandConfig config = hand_config(args, rt.rate_hz);
+  BusSetup setup(args, 20.0);
+  hw::BarrettHand hand(setup.bus(), config);
+  hw::StopSignalGuard guard;  // before start(): a Ctrl-C during the start-up is not lost
+  if (!start_hand(hand, guard)) return kInterruptedStatus;
   print_realtime(hw::apply_realtime(rt));
+  std::printf("read window %.1f ms\n", static_cast<double>(config.read_timeout.count()) / 1000.0);
+  std::fflush(stdout);  // a script waiting for the loop to run sees it now
   HoldTask task(hand);
   hw::RealClock clock;
-  hw::StopSignalGuard guard;
   const hw::LoopStats stats = hw::run_periodic(task, clock, rt, &guard.flag());
   hand.make_safe();
   std::fputs(hw::format_timing_table(stats).c_str(), stdout);

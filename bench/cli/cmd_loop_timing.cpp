@@ -337,6 +337,8 @@ int loop_timing_hw(const Args& args) {
   if (const auto log = args.find("--log")) forwarded.insert(forwarded.end(), {"--log", *log});
   if (args.flag("--no-home")) forwarded.emplace_back("--no-home");
   if (args.flag("--no-rt")) forwarded.emplace_back("--no-rt");
+  if (const auto window = args.find("--read-window"))
+    forwarded.insert(forwarded.end(), {"--read-window", *window});
   const double rate_hz = args.find("--rate") ? args.number("--rate") : 30.0;
   const double seconds = args.number("--seconds");
   if (!(seconds > 0.0) || !(rate_hz > 0.0)) throw UsageError("--seconds and --rate must be > 0");
@@ -370,6 +372,8 @@ int run_loop_timing(int argc, char** argv) {
   p.flag("--emulate", "hw: the in-process puck emulator instead of --can");
   p.option("--log", "FILE", "hw: write a candump log");
   p.flag("--no-home", "hw: skip HI (the hand is already initialised)");
+  p.option("--read-window", "MS",
+           "hw: longest wait per cycle for the replies (default: fingerbench hw loop-timing's)");
   p.epilog(
       "examples:\n"
       "  fingerbench loop-timing --backend sim --scenario paper-sphere --seconds 20\n"
@@ -377,7 +381,7 @@ int run_loop_timing(int argc, char** argv) {
   const Args args = p.parse(argc, argv);
   const std::string backend = args.get("--backend");
   if (backend == "sim") {
-    for (const char* hw_only : {"--can", "--log"})
+    for (const char* hw_only : {"--can", "--log", "--read-window"})
       if (args.find(hw_only)) throw UsageError(std::string(hw_only) + " needs --backend hw");
     if (args.flag("--emulate") || args.flag("--no-home"))
       throw UsageError("--emulate and --no-home need --backend hw");

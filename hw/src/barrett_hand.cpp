@@ -154,7 +154,9 @@ void BarrettHand::read_cycle(double now_s) {
   // Replies that missed the previous window must not mix into this cycle's snapshot.
   // A puck whose replies come late still talks: its data goes stale (StalePosition/Tactile),
   // it is not silent.
-  while (bus_.receive(f, std::chrono::microseconds(0)) == RecvStatus::Frame) {
+  for (int late = 0; late < config_.max_late_frames_per_cycle &&
+                     bus_.receive(f, std::chrono::microseconds(0)) == RecvStatus::Frame;
+       ++late) {
     traffic_.add(f.dlc, false);
     ++counters_.late_frames;
     const auto id = decode_id(f.id);

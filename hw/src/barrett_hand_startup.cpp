@@ -42,6 +42,21 @@ void BarrettHand::start() {
   counters_ = {};
 }
 
+void BarrettHand::check_stop(const char* step) const {
+  if (stop_ != nullptr && stop_->load())
+    throw StartupInterrupted(std::string("start-up interrupted (stop requested) during ") + step);
+}
+
+void BarrettHand::pause(std::chrono::microseconds d, const char* step) {
+  const auto until = Clock::now() + d;
+  for (;;) {
+    check_stop(step);
+    const auto left = std::chrono::duration_cast<std::chrono::microseconds>(until - Clock::now());
+    if (left.count() <= 0) return;
+    std::this_thread::sleep_for(std::min(left, std::chrono::microseconds(20000)));
+  }
+}
+
 void BarrettHand::drain(std::chrono::microseconds quiet) {
   // Bounded: at most 200 frames or one second, whichever comes first.
   const auto limit = Clock::now() + std::chrono::seconds(1);
@@ -52,6 +67,7 @@ void BarrettHand::drain(std::chrono::microseconds quiet) {
 
 std::int32_t BarrettHand::get_property(std::uint8_t puck, int prop_id, const char* what) {
   for (int attempt = 0; attempt < config_.property_attempts; ++attempt) {
+    check_stop(what);
     if (!bus_.send(encode_get(host_to_node(puck), prop_id))) continue;
     const auto deadline = Clock::now() + config_.property_timeout;
     CanFrame f;
@@ -87,9 +103,9 @@ void BarrettHand::wake_pucks() {
     if (!bus_.send(encode_set(host_to_node(puck_of(m)), PropertyTable::discovery().id(Prop::STAT),
                               stat::kReady, SetWidth::Bits16)))
       throw HandStartupError("cannot send STAT = 2 to " + puck_name(puck_of(m)));
-    std::this_thread::sleep_for(config_.wake_gap);
+    pause(config_.wake_gap, "the wake-up");
   }
-  std::this_thread::sleep_for(config_.wake_settle);
+  pause(config_.wake_settle, "the wake-up");
   drain(std::chrono::microseconds(1000));
   for (const Motor m : kMotors) {
     const std::int32_t stat = get_property(puck_of(m), 5, "STAT");
@@ -142,7 +158,7 @@ void BarrettHand::identify_pucks() {
 void BarrettHand::wait_until_done(std::span<const Motor> motors, const char* stage) {
   const auto deadline = Clock::now() + config_.hi_timeout;
   for (;;) {
-    std::this_thread::sleep_for(config_.hi_poll);
+    pause(config_.hi_poll, stage);
     bool done = true;
     std::string busy;
     for (const Motor m : motors) {

@@ -137,6 +137,14 @@ StopSignalGuard::~StopSignalGuard() {
   g_guard_active.store(false);
 }
 
+void restore_default_stop_signals() {
+  struct sigaction sa {};
+  sa.sa_handler = SIG_DFL;
+  sigemptyset(&sa.sa_mask);
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
+}
+
 const std::atomic<bool>& StopSignalGuard::flag() const { return g_stop_requested; }
 
 Percentiles percentiles(std::vector<double> values) {

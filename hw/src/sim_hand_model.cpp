@@ -1,6 +1,7 @@
 #include "fingerbench/hw/sim_hand_model.hpp"
 
 #include <algorithm>
+#include <limits>
 #include <stdexcept>
 #include <string>
 
@@ -48,6 +49,13 @@ void SimHandModel::advance() {
   const double t = time_source_();
   for (int n = 0; n < config_.max_steps_per_advance && scene_.time_s() < t; ++n) scene_.step();
   lag_s_ = std::max(0.0, t - scene_.time_s());
+}
+
+double SimHandModel::step_due_in_s() const {
+  if (!time_source_) return std::numeric_limits<double>::infinity();
+  // advance() steps while the physics is behind the source, so a step is due as soon as the
+  // source passes the physics' time.
+  return scene_.time_s() - time_source_();
 }
 
 void SimHandModel::check_motor(int motor) {

@@ -125,16 +125,22 @@ bool SocketCanBus::apply_error_frame(std::uint32_t can_id, const std::uint8_t* d
 RecvStatus SocketCanBus::receive(CanFrame& out, std::chrono::microseconds timeout) {
   using Clock = std::chrono::steady_clock;
   const auto deadline = Clock::now() + timeout;
+  // Records that do not count (error frames short of bus-off, extended/RTR frames, records of the
+  // wrong size, frames the software filters drop) go round the loop again; the deadline is checked
+  // after each of them, so a flood of such records cannot hold the caller past its timeout.
+  const auto expired = [&] { return Clock::now() >= deadline; };
   for (;;) {
     can_frame raw{};
     const ssize_t n = ::read(fd_, &raw, sizeof raw);
     if (n == static_cast<ssize_t>(sizeof raw)) {
       if ((raw.can_id & CAN_ERR_FLAG) != 0) {
         if (apply_error_frame(raw.can_id, raw.data)) return RecvStatus::BusOff;
+        if (expired()) return RecvStatus::Timeout;
         continue;
       }
       if ((raw.can_id & (CAN_EFF_FLAG | CAN_RTR_FLAG)) != 0 || raw.len > CAN_MAX_DLEN) {
         ++ignored_frames_;
+        if (expired()) return RecvStatus::Timeout;
         continue;
       }
       CanFrame f;
@@ -142,13 +148,17 @@ RecvStatus SocketCanBus::receive(CanFrame& out, std::chrono::microseconds timeou
       f.dlc = raw.len;
       std::memcpy(f.data.data(), raw.data, raw.len);
       // Kernel filters already ran on a CAN_RAW socket; repeat them here for fd transports.
-      if (!passes(filters_, f.id)) continue;
+      if (!passes(filters_, f.id)) {
+        if (expired()) return RecvStatus::Timeout;
+        continue;
+      }
       out = f;
       return RecvStatus::Frame;
     }
     if (n == 0) return RecvStatus::Closed;  // SEQPACKET peer closed
     if (n > 0) {
       ++ignored_frames_;  // a record of the wrong size
+      if (expired()) return RecvStatus::Timeout;
       continue;
     }
     if (errno == EINTR) continue;

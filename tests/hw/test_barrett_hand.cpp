@@ -1,11 +1,16 @@
 // BarrettHand over the in-memory bus against the puck emulator with a scripted hand: start-up,
 // positions, tactile mapping, torque limits, and every watchdog fault ending in a safe stop.
+#include <atomic>
+#include <chrono>
+#include <memory>
+
 #include <gtest/gtest.h>
 
 #include "fake_hand.hpp"
 #include "fingerbench/hw/barrett_hand.hpp"
 #include "fingerbench/hw/loopback_bus.hpp"
 #include "fingerbench/hw/puck_emulator.hpp"
+#include "fingerbench/hw/puck_protocol.hpp"
 
 namespace fingerbench::hw {
 namespace {
@@ -63,6 +68,35 @@ TEST(BarrettHand, StartFailsClearlyWithoutTactileOrWithSilentPuck) {
   BarrettHand hand(*port, fast_config());
   EXPECT_THROW(hand.start(), HandStartupError);
   bus.detach(emulator);
+}
+
+// Ctrl-C during the start-up: the wake-up's settle time (here an hour) ends at the stop flag.
+TEST(BarrettHand, StartEndsAtTheStopFlag) {
+  BarrettHandConfig c = fast_config();
+  c.wake_settle = std::chrono::hours(1);
+  Rig rig(c);
+  std::atomic<bool> stop{true};
+  rig.hand.set_stop_flag(&stop);
+  EXPECT_THROW(rig.hand.start(), StartupInterrupted);
+  // Nothing after the wake-up was sent: the pucks were never homed or put in position mode.
+  EXPECT_EQ(rig.model.homed[0], 0);
+  EXPECT_NE(rig.emulator.property(Motor::F1, Prop::MODE), mode::kPid);
+}
+
+// Late replies are drained at the start of a cycle only up to the configured bound.
+TEST(BarrettHand, LateFrameDrainIsBounded) {
+  BarrettHandConfig c = fast_config();
+  c.max_late_frames_per_cycle = 5;
+  Rig rig(c);
+  rig.hand.start();
+  std::unique_ptr<CanBus> other = rig.bus.open_port("flood");
+  // 12 late position replies of F1 (group 3) queued before the cycle.
+  PositionReply r;
+  r.puck = 11;
+  r.primary = 1000;
+  for (int i = 0; i < 12; ++i) ASSERT_TRUE(other->send(encode_position_reply(r)));
+  rig.hand.read_cycle(0.0);
+  EXPECT_EQ(rig.hand.counters().late_frames, 5u);
 }
 
 TEST(BarrettHand, ReadCycleGetsPositionsAndTactileInLayoutOrder) {

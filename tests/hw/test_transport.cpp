@@ -5,6 +5,7 @@
 #include <sys/socket.h>
 #include <unistd.h>
 
+#include <array>
 #include <cerrno>
 #include <cstring>
 
@@ -75,6 +76,22 @@ TEST(SocketCanPair, SoftwareFiltersAndIgnoredFrames) {
   ASSERT_EQ(p.bus.receive(out, microseconds(100000)), RecvStatus::Frame);
   EXPECT_EQ(out.id, 0x566u);
   EXPECT_EQ(p.bus.ignored_frames(), 1u);
+}
+
+// Records that do not count (here: frames the filters drop) must not hold receive() past its
+// timeout, however many keep arriving: with a zero timeout it gives up after the first one and
+// leaves the rest queued (reading them all first would be unbounded under a flood).
+TEST(SocketCanPair, ReceiveStopsAtItsDeadlineAmidFramesThatDoNotCount) {
+  Pair p = Pair::make();
+  const std::array<CanFilter, 1> only_0x123 = {CanFilter{0x123, kCanSffMask, false}};
+  p.bus.set_filters(only_0x123);
+  for (int i = 0; i < 50; ++i) p.write_raw(raw_frame(0x321, {static_cast<std::uint8_t>(i)}));
+  CanFrame out;
+  EXPECT_EQ(p.bus.receive(out, microseconds(0)), RecvStatus::Timeout);
+  p.bus.set_filters({});
+  ASSERT_EQ(p.bus.receive(out, microseconds(0)), RecvStatus::Frame);
+  EXPECT_EQ(out.id, 0x321u);
+  EXPECT_GT(out.data[0], 0);  // the first one was consumed by the filtered receive
 }
 
 TEST(SocketCanPair, ErrorFramesReportBusOffAndRestart) {

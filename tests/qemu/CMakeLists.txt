@@ -8,7 +8,7 @@ if(TARGET test_hw AND TARGET fingerbench)
                    --test-hw $<TARGET_FILE:test_hw>
                    --fingerbench $<TARGET_FILE:fingerbench>
                    --cache ${PROJECT_BINARY_DIR}/qemu-cache
-                   --timeout 840)
+                   --timeout 600)
   set_tests_properties(kernel_can_qemu PROPERTIES LABELS kernel-can SKIP_RETURN_CODE 77
-                       TIMEOUT 900)
+                       TIMEOUT 660)
 endif()

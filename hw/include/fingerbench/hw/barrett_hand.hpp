@@ -10,6 +10,7 @@
 //                      values and queued commands only;
 //   command_cycle()  - send the queued position (SET P) and torque-limit (SET MT) frames.
 #include <array>
+#include <atomic>
 #include <chrono>
 #include <cstdint>
 #include <optional>
@@ -42,8 +43,14 @@ struct BarrettHandConfig {
   std::chrono::milliseconds hi_poll{100};
   std::chrono::milliseconds hi_timeout{10000};  // per HI stage (fingers, then spread)
   bool require_tactile = true;                  // refuse to start without all four pads
-  // Loop.
-  std::chrono::microseconds read_timeout{5000};  // bound of read_cycle's waits
+  // Loop. The read window bounds read_cycle's wait for the cycle's replies. 5 ms: a BH8-280
+  // answers the group GETs of a cycle (30 frames, ~3.1 ms of bus time at 1 Mbit/s) well within
+  // it, and it leaves 28 ms of a 33 ms (30 Hz) period for the policy and the commands. Slow
+  // emulators (the simulator-driven emulator in a qemu tcg guest) need longer: `--read-window`.
+  std::chrono::microseconds read_timeout{5000};
+  // Late replies (of an earlier window) drained at the start of a cycle, at most; more in one
+  // cycle means something floods the bus; the rest is read in the window like any reply.
+  int max_late_frames_per_cycle = 256;
   // Torque (N*m at the proximal joint; MT = tau * IPNM / 125, saturated at 8191).
   double initial_torque_nm = 0.35;
   double torque_ceiling_nm = 2.5;  // a request above it is a TorqueOverLimit fault
@@ -86,13 +93,22 @@ class HandStartupError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
 };
+// start() gave up because the stop flag (set_stop_flag, e.g. Ctrl-C) was raised.
+class StartupInterrupted : public HandStartupError {
+ public:
+  using HandStartupError::HandStartupError;
+};
 
 class BarrettHand final : public core::Hand {
  public:
   BarrettHand(CanBus& bus, const BarrettHandConfig& config = {});
 
-  // Bounded start-up; throws HandStartupError naming the puck and step that failed.
+  // Bounded start-up; throws HandStartupError naming the puck and step that failed, and
+  // StartupInterrupted within ~20 ms once the stop flag is raised.
   void start();
+  // A flag (StopSignalGuard::flag(), owned by the caller, may be null) that start() polls
+  // during its waits.
+  void set_stop_flag(const std::atomic<bool>* stop) { stop_ = stop; }
   void read_cycle(double now_s);
   void command_cycle();
 
@@ -129,6 +145,9 @@ class BarrettHand final : public core::Hand {
   void set_property(core::Motor m, Prop p, std::int32_t value);
   void wait_until_done(std::span<const core::Motor> motors, const char* stage);
   void drain(std::chrono::microseconds quiet);
+  // Sleeps `d` in slices, throwing StartupInterrupted as soon as the stop flag is raised.
+  void pause(std::chrono::microseconds d, const char* step);
+  void check_stop(const char* step) const;
 
   // Loop steps.
   void send_frame(const CanFrame& f);
@@ -155,6 +174,7 @@ class BarrettHand final : public core::Hand {
   std::string last_decode_error_;
   std::array<int, core::kMotorCount> hold_{};  // HOLD per puck (PID after a move = done)
   bool started_ = false;
+  const std::atomic<bool>* stop_ = nullptr;
 };
 
 }  // namespace fingerbench::hw

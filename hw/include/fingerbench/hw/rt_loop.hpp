@@ -88,6 +88,13 @@ class StopSignalGuard {
   bool stop_requested() const { return flag().load(); }
 };
 
+// A process started in the background by a non-interactive shell (`hand-emu ... &` in a script)
+// inherits SIGINT and SIGQUIT ignored (POSIX, "asynchronous lists"), so a Ctrl-C or `kill -INT`
+// before a StopSignalGuard exists would be lost and the process would run on. Restores the
+// default action of SIGINT and SIGTERM; call it first thing in a command that installs a guard
+// later (the guard then restores the default when it ends).
+void restore_default_stop_signals();
+
 // Nearest-rank percentiles of a sample (sorted copy).
 struct Percentiles {
   std::size_t count = 0;

@@ -49,6 +49,9 @@ class SimHandModel final : public EmulatedHandModel {
   void advance();
   // How far the physics is behind the time source after the last advance(), s.
   double lag_s() const { return lag_s_; }
+  // Bus-time mode: how long until the next physics step falls due, s (<= 0: it is due now, the
+  // physics is behind); a server waits on the bus at most this long. Lock-step mode: +infinity.
+  double step_due_in_s() const;
 
   std::int32_t position_counts(int motor) override;
   void pad_pressures_kpa(int motor, std::span<double, kCellsPerPad> out) override;
