@@ -24,6 +24,8 @@ namespace {
 
 namespace kin = core::kinematics;
 
+constexpr double kHoldSettleS = 0.1;  // three tactile frames
+
 // Lowest point of the object's primitives in world z (cylinders and capsules exactly, boxes by
 // their corners), so that the table can be put right under the object.
 double lowest_point_z(const objects::ObjectSpec& object, const Eigen::Isometry3d& pose) {
@@ -233,7 +235,12 @@ TrialResult run_trial(const TrialRequest& request) {
   const double lifted_z = scene.object_pose().translation().z();
   // An object that did not follow the hand up (left on the table) was never held.
   const bool left_behind = lifted_z - start_z < 0.5 * s.lift.height_m;
-  if (s.grasp.hold_torque_nm > 0.0) hold_grasp(hand, scene, s.grasp.hold_torque_nm, target);
+  if (s.grasp.hold_torque_nm > 0.0) {
+    hold_grasp(hand, scene, s.grasp.hold_torque_nm, target);
+    // Let the fingers settle on the hold's targets, so that the policy's first frame (its
+    // reference for pressure changes) shows the held grasp, not the one before it.
+    clock.sleep_until(scene.time_s() + kHoldSettleS);
+  }
 
   // 3. Plan from the grasp as it is: the commanded counts and the object's measured pose.
   Grasp grasp;

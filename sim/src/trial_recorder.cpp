@@ -74,6 +74,13 @@ void TrialRecorder::sample() {
     s.distal_force_n[f] = c.distal_object_n[f];
     s.torque_limit_nm[f] = hand_.torque_limit(static_cast<int>(f) + 1);
   }
+  const std::vector<Eigen::Vector3d> inner = scene_.inner_mass_positions();
+  if (inner.empty()) {
+    s.inner_mass_in_object_m.fill(std::numeric_limits<double>::quiet_NaN());
+  } else {
+    const Eigen::Vector3d local = pose.inverse() * inner.front();
+    s.inner_mass_in_object_m = {local.x(), local.y(), local.z()};
+  }
   s.phase = phase_;
   series_.push_back(std::move(s));
 }

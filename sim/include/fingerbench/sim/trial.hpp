@@ -48,6 +48,9 @@ struct SeriesSample {
   core::FingerValues proximal_force_n{};
   core::FingerValues distal_force_n{};
   core::FingerValues torque_limit_nm{};
+  // The first inner mass's centre in the object frame (m): where the paper's lead ball is.
+  // NaN for objects without one.
+  std::array<double, 3> inner_mass_in_object_m{};
   std::string phase;  // "close", "lift", "task", "hold"
 };
 
