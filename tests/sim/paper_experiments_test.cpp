@@ -3,9 +3,10 @@
 // about it shares that run.
 //
 // Status: the cylinder reproduces the early F1/F2 readjustments, F3's later ones, the F3 weak-
-// contact stop before the end and the open-loop drop; the sphere and box grasps do not hold yet
-// (the sphere is not grasped with the hand presented from the side over the table; the box is left
-// on the table). Those checks are DISABLED_ until the scenes grasp; they state the paper's outcomes
+// contact stop before the end and the open-loop drop; the sphere completes with F3 readjusted
+// near its threshold and drops open-loop (ball on a stand, hand from the side, spread 0); the box
+// stops on the lead ball's roll, but open-loop still holds it (~5 mm slip). Those checks are
+// DISABLED_ until the scenes grasp; they state the paper's outcomes
 // and must not be weakened.
 #include <cmath>
 #include <limits>
@@ -77,7 +78,7 @@ TEST_F(PaperExperiments, CylinderStopsOnF3WeakContactBeforeTheEnd) {
 
 TEST_F(PaperExperiments, CylinderOpenLoopFails) { expect_open_loop_fails("paper-cylinder"); }
 
-TEST_F(PaperExperiments, DISABLED_SphereCompletesWithF3Readjustments) {
+TEST_F(PaperExperiments, SphereCompletesWithF3Readjustments) {
   const fb::sim::TrialResult& r = run("paper-sphere", "paper");
   EXPECT_EQ(std::string(fb::sim::to_string(r.outcome)), "completed");
   EXPECT_GT(r.metrics.readjustments[2], 0);
@@ -85,9 +86,9 @@ TEST_F(PaperExperiments, DISABLED_SphereCompletesWithF3Readjustments) {
   EXPECT_GE(r.metrics.min_pressure_kpa[2], 20.0);
 }
 
-TEST_F(PaperExperiments, DISABLED_SphereOpenLoopFails) { expect_open_loop_fails("paper-sphere"); }
+TEST_F(PaperExperiments, SphereOpenLoopFails) { expect_open_loop_fails("paper-sphere"); }
 
-TEST_F(PaperExperiments, DISABLED_BoxStopsOnPressureChange) {
+TEST_F(PaperExperiments, BoxStopsOnPressureChange) {
   const auto j = summary("paper-box", "paper");
   EXPECT_EQ(j["outcome"], "pressure_change_stop");
   EXPECT_FALSE(j["stop_finger"].is_null());
