@@ -6,41 +6,71 @@ name: paper-box
 description: Translation of a box with a loose lead ball; expected to stop on a pressure change.
 object: box-lead-ball
 object_overrides:
-  # The ball rests against the cavity's -x wall (the catalogue's start); rolling friction of lead
-  # on plywood 0.001 (estimate), so that a tilt of a few degrees starts it rolling.
-  "inner_masses.0.rolling_friction": 0.001
+  # Presented from above (hand.presentation: top) the box's floor is its -x wall (gravity along
+  # the palm normal); the ball starts there against the +y wall, F3's side.
+  "inner_masses.0.start_position": [-0.005, 0.015, 0.0]
+  # Bullet's rolling friction is a lever arm: the ball starts rolling when tan(tilt) > 0.0005 m /
+  # 0.015 m, at 1.9 deg (a rolling-resistance coefficient of 0.03 for soft lead on plywood,
+  # estimate). The box is level after the lift (0.4 deg), so the ball stays put until the path
+  # has tilted the floor past 1.9 deg.
+  "inner_masses.0.rolling_friction": 0.0005
 policy: paper
 thresholds:
-  # Readjustment and safety: the paper's. Change thresholds (not in the paper): the 0.16 kg ball
-  # crossing the 64 mm cavity moves the centre of mass by ~15 mm and shifts ~1.5 N between the
-  # fingers (~4 kPa on an inner pad at 2.3 kPa/N, more where the contact is concentrated), while
-  # a planner step changes a pressure by < 3 kPa in our runs: 8 kPa lies between the two.
-  F1: {readjust_kpa: 20, safety_kpa: 5, change_kpa: 8}
-  F2: {readjust_kpa: 20, safety_kpa: 5, change_kpa: 8}
-  F3: {readjust_kpa: 30, safety_kpa: 20, change_kpa: 8}
+  # Readjustment and safety: the paper's. Change thresholds (not in the paper), from the open-loop
+  # runs of this trajectory in /tmp/box2/grid.txt (g0o-g700o; no readjustments, so the paper
+  # policy sees the same frames up to its stop): before the roll the frame-to-frame jumps stay
+  # within 5.6 / 21 / 2.1 kPa (F1/F2/F3; F2's 20 kPa is the box starting to turn in the grasp,
+  # ~1 s before the ball moves); while the ball rolls F1 jumps by 12-49 kPa and F2 by 23-60 kPa.
+  # F1's 9 kPa detects the roll; F2's 25 stays above the turn; F3's 4 is above its 2.1 kPa but
+  # close (at bias -550 it stopped before the roll: run k55).
+  F1: {readjust_kpa: 20, safety_kpa: 5, change_kpa: 9}
+  F2: {readjust_kpa: 20, safety_kpa: 5, change_kpa: 25}
+  F3: {readjust_kpa: 30, safety_kpa: 20, change_kpa: 4}
   max_readjustments: 8
   torque_increment_nm: 0.02
   contact_floor_kpa: 1.0
 hand:
   tactile_layout: pps
-  grasp_torque_nm: 0.5  # the box's thresholds are the highest of the three experiments
-  max_torque_nm: 5.0
+  # From above, with the box on a pedestal (table below): F1 and F2 side by side, F3 opposite,
+  # the proximal links upright on the box's 76 mm faces. With the hand presented from the side
+  # the box barely tilts under any planned path (its floor stayed within 0.05 deg), so the ball
+  # never rolled; from above the planned rotation about the fingers' joint axes tilts it.
+  presentation: top
+  # 1 N*m: 37 / 57 / 48 kPa after the lift (F1/F2 above 20 kPa: no early readjustment). At
+  # 0.6-0.7 N*m only F3 readjusts (runs k6, k7); at 0.5 N*m F3 (27 kPa) sits under its 30 kPa
+  # readjustment threshold and its readjustments (position steps under the hold) cancel the
+  # planned opening until the increments run out and the task stops on F3 weak contact.
+  grasp_torque_nm: 1.0
+  # The drive's ceiling, as in paper-cylinder.yaml.
+  max_torque_nm: 2.0
 grasp:
-  hold_torque_nm: 0.8
+  # Equal to the grasp torque, so that the hold keeps the squeeze of the grasp (a lower ceiling
+  # capped it: 0.8 gave 32 / 47 / 41 kPa instead of 37 / 57 / 48).
+  hold_torque_nm: 1.0
 tactile:
   layer_thickness_mm: 3
   layer_exponent: 0.5
+table:
+  # A 40 mm pedestal under the box, so that the fingers closing from above pass beside it (on
+  # the full table they stopped against it at 6 deg).
+  half_extent_m: 0.02
+  thickness_m: 0.2
 path:
-  # A translation with a 12 deg tilt about the palm's x (the box's long axis across the hand):
-  # the cavity floor tilts past the ball's rolling-friction angle part-way along the path.
-  translate_m: [0.0, -0.02, 0.0]
+  # 12 mm across the hand towards F3 with a 12 deg rotation about the palm's -x (the fingers'
+  # joint axes): F1/F2 close, F3 opens, and the box's floor tilts down towards F1/F2, so the
+  # ball leaves F3's wall once the tilt passes 1.9 deg and rolls across the 60 mm cavity.
+  translate_m: [0.0, 0.012, 0.0]
   rotate_deg: 12
-  axis: [1, 0, 0]
+  axis: [-1, 0, 0]
   plan_step_mm: 1.0
   plan_step_deg: 1.0
-  steps: 810  # 27 s at 30 Hz, the paper's change at t = 27-28 s
+  steps: 810  # 27 s at 30 Hz (the paper's change at t = 27-28 s; here the ball rolls earlier)
 planner:
   reference: nominal
+  # The planner's accumulated error (the paper's "small errors"): 400 counts (0.1 N*m of squeeze
+  # at the hold's stiffness) more open per planned step. F1/F2 close along this path and sit at
+  # their torque ceiling, so it loosens F3 (and lets the box go towards it) rather than F1/F2.
+  bias_counts: -400
 physics:
   # A lead ball in a box: the notes measured it sinking into walls at 240 Hz; 8 mm walls hold
   # (objects/data/box-lead-ball.yaml), so 240 Hz is kept for speed.

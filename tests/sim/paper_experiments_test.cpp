@@ -5,7 +5,8 @@
 // Status: the cylinder reproduces the early F1/F2 readjustments, F3's later ones, the F3 weak-
 // contact stop before the end and the open-loop drop; the sphere completes with F3 readjusted
 // near its threshold and drops open-loop (ball on a stand, hand from the side, spread 0); the box
-// stops on the lead ball's roll, but open-loop still holds it (~5 mm slip). Those checks are
+// stops on the lead ball's roll (F1, 0.5 s after the ball starts to move), but F1/F2 do not
+// readjust early and open-loop still holds it (~5.5 mm slip). Those checks are
 // DISABLED_ until the scenes grasp; they state the paper's outcomes
 // and must not be weakened.
 #include <cmath>
@@ -88,10 +89,40 @@ TEST_F(PaperExperiments, SphereCompletesWithF3Readjustments) {
 
 TEST_F(PaperExperiments, SphereOpenLoopFails) { expect_open_loop_fails("paper-sphere"); }
 
+// The stop must be the ball's roll, not a jump before it: the ball (object frame) moves > 5 mm
+// over the trial but had moved < 2 mm half a second before the stop.
 TEST_F(PaperExperiments, BoxStopsOnPressureChange) {
-  const auto j = summary("paper-box", "paper");
-  EXPECT_EQ(j["outcome"], "pressure_change_stop");
-  EXPECT_FALSE(j["stop_finger"].is_null());
+  fb::sim::TrialRequest request;
+  request.scenario = "paper-box";
+  request.overrides = {{"policy", "paper"}};
+  request.record_series = true;
+  const fb::sim::TrialResult r = fb::sim::run_trial(request);
+  ASSERT_EQ(std::string(fb::sim::to_string(r.outcome)), "pressure_change_stop");
+  EXPECT_NE(r.stop_finger, 0);
+  double stop_s = std::numeric_limits<double>::quiet_NaN();
+  for (const fb::core::Event& e : r.events)
+    if (e.action == fb::core::Action::Stop) stop_s = e.time_s;
+  ASSERT_TRUE(std::isfinite(stop_s));
+  const fb::sim::SeriesSample* start = nullptr;
+  const fb::sim::SeriesSample* before_stop = nullptr;
+  for (const fb::sim::SeriesSample& s : r.series) {
+    if (start == nullptr && s.phase == "task") start = &s;
+    if (s.time_s <= stop_s - 0.5) before_stop = &s;
+  }
+  ASSERT_NE(start, nullptr);
+  ASSERT_NE(before_stop, nullptr);
+  ASSERT_FALSE(r.series.empty());
+  const auto moved_mm = [&](const fb::sim::SeriesSample& s) {
+    double d2 = 0.0;
+    for (std::size_t k = 0; k < 3; ++k) {
+      const double d = s.inner_mass_in_object_m[k] - start->inner_mass_in_object_m[k];
+      d2 += d * d;
+    }
+    return 1000.0 * std::sqrt(d2);
+  };
+  EXPECT_GT(moved_mm(r.series.back()), 5.0) << "the ball never rolled";
+  EXPECT_LT(moved_mm(*before_stop), 2.0) << "the ball rolled long before the stop at " << stop_s;
+  EXPECT_GE(before_stop->time_s, start->time_s) << "stopped within 0.5 s of the task's start";
 }
 
 TEST_F(PaperExperiments, DISABLED_BoxOpenLoopFails) { expect_open_loop_fails("paper-box"); }
