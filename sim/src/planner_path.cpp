@@ -51,6 +51,7 @@ class GaussianSource {
 
 void validate(const PlannerErrorModel& e) {
   require_finite(e.bias_counts, "error model bias_counts");
+  for (double b : e.finger_bias_counts) require_finite(b, "error model finger_bias_counts");
   require_finite(e.noise_counts, "error model noise_counts");
   require_finite(e.size_error, "error model size_error");
   if (e.noise_counts < 0.0) {
@@ -180,7 +181,8 @@ Plan plan_path(const objects::ObjectSpec& object, const Grasp& grasp, const Obje
       break;
     }
     for (std::size_t k = 0; k < core::kFingerCount; ++k) {
-      accumulated_error[k] += errors.bias_counts + errors.noise_counts * gauss.next();
+      accumulated_error[k] +=
+          errors.bias_counts + errors.finger_bias_counts[k] + errors.noise_counts * gauss.next();
       const double counts = static_cast<double>(grasp.counts[k]) + w.touch_counts[k] - touch0[k] +
                             std::round(accumulated_error[k]);
       // A command beyond the joint range is clipped, as the puck would.

@@ -222,6 +222,10 @@ Scenario load_scenario(const std::string& name_or_path, std::span<const std::str
   }
   if (const auto planner = root.optional_mapping("planner")) {
     s.planner_errors.bias_counts = planner->number("bias_counts", 0.0);
+    if (planner->has("finger_bias_counts")) {
+      const Eigen::Vector3d b = planner->vector3("finger_bias_counts");
+      s.planner_errors.finger_bias_counts = {b.x(), b.y(), b.z()};
+    }
     s.planner_errors.noise_counts = planner->non_negative("noise_counts", 0.0);
     s.planner_errors.size_error = planner->number("size_error", 0.0, {-0.5, 0.5});
     s.planner_squeeze_m = planner->non_negative("squeeze_mm", 0.0) * 1e-3;
@@ -349,6 +353,7 @@ nlohmann::json scenario_params_json(const Scenario& s) {
                  {"plan_step_rad", s.path->max_step_rad}};
   }
   j["planner"] = {{"bias_counts", s.planner_errors.bias_counts},
+                  {"finger_bias_counts", s.planner_errors.finger_bias_counts},
                   {"noise_counts", s.planner_errors.noise_counts},
                   {"size_error", s.planner_errors.size_error},
                   {"squeeze_m", s.planner_squeeze_m},

@@ -182,6 +182,27 @@ TEST(Planner, BiasShiftsEveryStepByTheBias) {
   }
 }
 
+TEST(Planner, FingerBiasShiftsOnlyItsFingerOnTopOfTheCommonBias) {
+  const Scenario s = tin_scenario();
+  const Grasp g = nominal(s);
+  const ObjectPath path = translation({0.0, -0.01, 0.0}, 10);
+  const Plan exact = plan_path(s.object, g, path);
+  PlannerErrorModel biased;
+  biased.bias_counts = 5.0;
+  biased.finger_bias_counts = {-40.0, 0.0, 12.0};
+  EXPECT_FALSE(biased.is_exact());
+  const Plan plan = plan_path(s.object, g, path, {}, biased);
+  ASSERT_EQ(plan.waypoints.size(), exact.waypoints.size());
+  const std::array<int, 3> per_step = {-35, 5, 17};
+  for (std::size_t i = 0; i < plan.waypoints.size(); ++i) {
+    for (std::size_t k = 0; k < 3; ++k) {
+      EXPECT_EQ(plan.waypoints[i].counts[k] - exact.waypoints[i].counts[k],
+                per_step[k] * static_cast<int>(i))
+          << "waypoint " << i << " F" << k + 1;
+    }
+  }
+}
+
 TEST(Planner, NoiseIsSeededAndHasTheRequestedSize) {
   const Scenario s = tin_scenario();
   const Grasp g = nominal(s);

@@ -51,13 +51,19 @@ struct ObjectPath {
 // the paper's planner: waypoint i gets i * bias_counts plus a random walk of i Gaussian steps of
 // std noise_counts (mt19937_64 + Box-Muller, one draw per step and finger in order F1, F2, F3).
 // The spread is left exact. size_error: the planner believes the object is (1 + size_error) times
-// its size (primitives scaled about the object's origin). All zero = the exact nominal planner.
+// its size (primitives scaled about the object's origin). finger_bias_counts adds a bias of each
+// finger's own (a calibration error of one drive, e.g. F1/F2 opening while F3 does not). All zero
+// = the exact nominal planner.
 struct PlannerErrorModel {
   double bias_counts = 0.0;
+  std::array<double, core::kFingerCount> finger_bias_counts{};
   double noise_counts = 0.0;
   double size_error = 0.0;
   std::uint64_t seed = 0;
-  bool is_exact() const { return bias_counts == 0.0 && noise_counts == 0.0 && size_error == 0.0; }
+  bool is_exact() const {
+    return bias_counts == 0.0 && noise_counts == 0.0 && size_error == 0.0 &&
+           finger_bias_counts == std::array<double, core::kFingerCount>{};
+  }
 };
 
 // What to do when a finger cannot reach the nominal surface within its joint range at a step.
