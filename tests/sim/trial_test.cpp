@@ -89,6 +89,25 @@ TEST(TrialTest, AnObjectTheHandDoesNotLiftIsDroppedWithoutATask) {
             std::string::npos);
 }
 
+TEST(TrialTest, PresentationsAreRotationsWithThePalmWhereTheirNamesSay) {
+  using fb::sim::Presentation;
+  const Eigen::Vector3d up = Eigen::Vector3d::UnitZ();
+  for (Presentation p : {Presentation::Side, Presentation::SideF3Up, Presentation::Top}) {
+    const Eigen::Matrix3d r = fb::sim::presentation_rotation(p);
+    EXPECT_TRUE((r.transpose() * r).isIdentity(1e-15)) << fb::sim::to_string(p);
+    EXPECT_NEAR(r.determinant(), 1.0, 1e-15) << fb::sim::to_string(p);
+  }
+  // Columns: the palm's x, y and normal (z) in the world.
+  const Eigen::Matrix3d side = fb::sim::presentation_rotation(Presentation::Side);
+  EXPECT_TRUE(side.col(0).isApprox(up));         // palm x up: F1 below F2
+  EXPECT_NEAR(side.col(2).dot(up), 0.0, 1e-15);  // palm normal horizontal
+  const Eigen::Matrix3d f3_up = fb::sim::presentation_rotation(Presentation::SideF3Up);
+  EXPECT_TRUE(f3_up.col(1).isApprox(up));  // palm y up: F3 on top
+  EXPECT_NEAR(f3_up.col(2).dot(up), 0.0, 1e-15);
+  const Eigen::Matrix3d top = fb::sim::presentation_rotation(Presentation::Top);
+  EXPECT_TRUE(top.col(2).isApprox(-up));  // palm normal down
+}
+
 TEST(TrialTest, InvalidValuesNameTheirKey) {
   EXPECT_NE(load_error({"no_such_key=1"}).find("no_such_key"), std::string::npos);
   EXPECT_NE(load_error({"hand.grasp_torque_nm=nan"}).find("grasp_torque_nm"), std::string::npos);
@@ -98,6 +117,10 @@ TEST(TrialTest, InvalidValuesNameTheirKey) {
   EXPECT_NE(load_error({"policy=no-such-policy"}).find("policy"), std::string::npos);
   EXPECT_NE(load_error({"planner.reference=psychic"}).find("reference"), std::string::npos);
   EXPECT_NE(load_error({"tactile.layer_thickness_mm=-3"}).find("layer_thickness_mm"),
+            std::string::npos);
+  EXPECT_NE(load_error({"hand.presentation=upside-down"}).find("presentation"), std::string::npos);
+  EXPECT_NE(load_error({"table.thickness_m=0"}).find("thickness_m"), std::string::npos);
+  EXPECT_NE(load_error({"planner.finger_bias_counts=[1,2]"}).find("finger_bias_counts"),
             std::string::npos);
   EXPECT_EQ(load_error({}), "");  // the scenario itself is valid
 }
