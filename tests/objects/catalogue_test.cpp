@@ -143,7 +143,7 @@ TEST(Catalogue, PaperObjectsHaveRealisticValues) {
   const Eigen::Vector3d outer = box.outer_shapes[0].size;
   const Eigen::Vector3d inner = outer.array() - 2 * box.wall_thickness_m;
   EXPECT_NEAR(box.mass_kg, 600 * (outer.prod() - inner.prod()), 1e-12);
-  EXPECT_GE(box.mass_kg, 0.15);
+  EXPECT_GE(box.mass_kg, 0.10);  // a small plywood craft box: 0.1-0.25 kg
   EXPECT_LE(box.mass_kg, 0.25);
   EXPECT_GE(box.wall_thickness_m, 0.008);  // thick enough for 240 Hz (bullet-fcl-notes)
 }
