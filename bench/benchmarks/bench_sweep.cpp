@@ -4,11 +4,16 @@
 //                              db_write_share_pct, the share of the sweep's wall time spent in
 //                              database writes (target <= 2 %), and worker_busy_pct (see below)
 //   BM_SweepSleepingTrials/jobs:J  the engine's own scaling, with trials that need no CPU
+//   BM_SweepRealTrialsSpeedup  real trials (sim::run_trial, stop quality on): each iteration runs
+//                              the same 8-trial sweep with --jobs 1 and --jobs 2 (alternating
+//                              which goes first) and reports `speedup` = throughput ratio (target
+//                              >= 1.8), both throughputs, the DB write share and the load average
+//                              at the start (`loadavg_1m`; the figure means little above ~0.5)
 //   BM_WriteTrial/series:S     cost of committing one trial (with and without a 30 Hz series)
 //   BM_Report10k               `fingerbench report` tables over 10 000 trials (target: the whole
-//                              report, plots included, < 30 s; plots: see --with-plots below)
+//                              report, plots and Figure-6 re-runs included, < 30 s; see below)
 // Run: bench_bench_sweep [--benchmark_filter=...]. Set FINGERBENCH_BENCH_PLOTS=1 to include the
-// matplotlib plots in BM_Report10k.
+// matplotlib plots and the Figure-6 plots (4 real trials re-run) in BM_Report10k.
 #include <benchmark/benchmark.h>
 #include <unistd.h>
 
@@ -16,12 +21,15 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <string>
 #include <thread>
 
 #include "fingerbench/bench/fake_trial.hpp"
 #include "fingerbench/bench/report.hpp"
 #include "fingerbench/bench/sweep_runner.hpp"
+#include "fingerbench/sim/stop_quality.hpp"
+#include "fingerbench/sim/trial.hpp"
 
 namespace fb = fingerbench::bench;
 namespace fs = std::filesystem;
@@ -131,6 +139,57 @@ BENCHMARK(BM_SweepSleepingTrials)
     ->Unit(benchmark::kMillisecond)
     ->MinTime(1.0);
 
+// The paper's tin on a short path (10 mm over 280 frames): ~1 s of CPU per trial on this machine,
+// similar lengths, so two workers are not left waiting on one long last trial.
+fs::path write_real_sweep() {
+  const auto path = scratch("real.yaml");
+  std::ofstream(path) << "name: real-throughput\nscenario: paper-cylinder\nseed: 4\nseeds: 8\n"
+                         "base:\n  sensor.noise_std_kpa: 0.3\n  path.translate_m: [0, -0.01, 0]\n"
+                         "  path.steps: 280\naxes:\n  - grid: {policy: [paper]}\n";
+  return path;
+}
+
+void BM_SweepRealTrialsSpeedup(benchmark::State& state) {
+  const auto sweep = write_real_sweep();
+  double load[1] = {0.0};
+  getloadavg(load, 1);
+  double wall[3] = {0.0, 0.0, 0.0}, db = 0.0, all_wall = 0.0;
+  std::size_t trials[3] = {0, 0, 0};
+  int iteration = 0;
+  for (auto _ : state) {
+    double this_wall = 0.0;
+    for (int k = 0; k < 2; ++k) {
+      const int jobs = (iteration + k) % 2 == 0 ? 1 : 2;
+      fb::SweepJob job;
+      job.sweep_file = sweep;
+      job.out = scratch("real-" + std::to_string(jobs) + ".sqlite");
+      remove_db(job.out);
+      job.run.jobs = jobs;
+      job.run.stop_evaluator = [](const auto& request, const auto& result, const auto& options) {
+        return fingerbench::sim::evaluate_stop(request, result, options);
+      };
+      const auto result = fb::execute_sweep(job, fingerbench::sim::run_trial, {});
+      if (result.stats.errors > 0) state.SkipWithError(result.stats.first_error.c_str());
+      wall[jobs] += result.stats.wall_s;
+      trials[jobs] += result.stats.ran;
+      db += result.stats.db_write_s;
+      this_wall += result.stats.wall_s;
+      remove_db(job.out);
+    }
+    all_wall += this_wall;
+    state.SetIterationTime(this_wall);
+    ++iteration;
+  }
+  const double jobs1 = static_cast<double>(trials[1]) / wall[1];
+  const double jobs2 = static_cast<double>(trials[2]) / wall[2];
+  state.counters["trials_per_s_jobs1"] = jobs1;
+  state.counters["trials_per_s_jobs2"] = jobs2;
+  state.counters["speedup"] = jobs2 / jobs1;
+  state.counters["db_write_share_pct"] = 100.0 * db / all_wall;
+  state.counters["loadavg_1m"] = load[0];
+}
+BENCHMARK(BM_SweepRealTrialsSpeedup)->UseManualTime()->Unit(benchmark::kSecond)->Iterations(2);
+
 void BM_WriteTrial(benchmark::State& state) {
   const bool series = state.range(0) != 0;
   const auto sweep = write_sweep("write", 64, 4, series);
@@ -140,7 +199,8 @@ void BM_WriteTrial(benchmark::State& state) {
   auto store = fb::ResultsStore::create(db, fb::identity_of(loaded.plan));
   const auto experiment = store.begin_experiment({});
   std::vector<fb::TrialRecord> records;
-  for (const auto& t : loaded.plan.trials) records.push_back({&t, fb::fake_trial(t.request), {}});
+  for (const auto& t : loaded.plan.trials)
+    records.push_back({&t, fb::fake_trial(t.request), {}, std::nullopt});
   std::size_t next = 0;
   for (auto _ : state) {
     if (next == records.size()) {  // start over in a fresh table
@@ -166,6 +226,7 @@ void BM_Report10k(benchmark::State& state) {
   job.sweep_file = sweep;
   job.out = db;
   job.run.jobs = 2;
+  job.run.stop_evaluator = fb::fake_stop_quality;  // the stop quality tables have rows
   fb::execute_sweep(job, [](const auto& r) { return fb::fake_trial(r); }, {});
   const char* with_plots = std::getenv("FINGERBENCH_BENCH_PLOTS");
   for (auto _ : state) {

@@ -1,6 +1,7 @@
 // fingerbench merge / export / report: the results databases that sweeps write.
 #include <filesystem>
 #include <iostream>
+#include <stdexcept>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -54,15 +55,39 @@ int run_report(int argc, char** argv) {
   ArgParser p("fingerbench report", "Write report.md and report.html (tables and plots) of a DB.");
   p.positional("DB", "results database");
   p.option("--out", "DIR", "output folder", Required::Yes);
-  p.flag("--no-plots", "tables only (skip results/report/plots.py)");
+  p.flag("--no-plots", "tables only (no plots.py, no figures)");
+  p.flag("--no-figures", "no Figure-6 plots of chosen trials (they may re-run trials)");
+  p.repeated("--figure-trial", "INDEX",
+             "draw this trial (its trial_index) in the Figure-6 layout instead of the automatic "
+             "choice");
+  p.option("--max-figures", "N", "at most N automatically chosen trials", "4");
   p.option("--python", "PATH", "Python with matplotlib for the plots", "/usr/bin/python3");
+  p.epilog(
+      "Figures: the first stop, then the first completed trial, then the first drop of each\n"
+      "policy, drawn by results/plots/figure6.py from the stored series, or (when the sweep did\n"
+      "not record series) re-run deterministically from the stored parameters and seed.\n");
   const Args args = p.parse(argc, argv);
   bench::ReportOptions options;
   options.plots = !args.flag("--no-plots");
   options.python = args.get("--python");
+  options.figures.enabled = !args.flag("--no-figures");
+  const auto max_figures = args.integer("--max-figures");
+  if (max_figures < 0 || max_figures > 100) throw UsageError("--max-figures must be in [0, 100]");
+  options.figures.max_trials = static_cast<std::size_t>(max_figures);
+  for (const std::string& index : args.all("--figure-trial")) {
+    try {
+      std::size_t used = 0;
+      options.figures.trials.push_back(std::stoll(index, &used));
+      if (used != index.size()) throw std::invalid_argument(index);
+    } catch (const std::logic_error&) {
+      throw UsageError("--figure-trial " + index + ": expected a trial index (an integer)");
+    }
+  }
   const auto data = bench::write_report(args.get("DB"), args.get("--out"), options);
   if (!options.plot_warning.empty())
     std::cerr << "report: warning: " << options.plot_warning << "\n";
+  if (!options.figure_warning.empty())
+    std::cerr << "report: warning: figures: " << options.figure_warning << "\n";
   std::cout << args.get("--out") << "/report.md, report.html: " << data.stored_trials << " trials, "
             << data.by_policy.size() << " policies, " << data.by_policy_object_friction.size()
             << " policy x object x friction groups\n";

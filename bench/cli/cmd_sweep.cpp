@@ -18,6 +18,7 @@
 #include "fingerbench/bench/sweep_runner.hpp"
 #include "fingerbench/core/policy_registry.hpp"
 #include "fingerbench/sim/scenario.hpp"
+#include "fingerbench/sim/stop_quality.hpp"
 #include "fingerbench/sim/trial.hpp"
 
 namespace fingerbench::cli {
@@ -91,6 +92,8 @@ int run_sweep(int argc, char** argv) {
   p.repeated("--set", "KEY=VALUE", "override a scenario value in every trial");
   p.option("--report", "DIR", "write the report of DB to DIR afterwards");
   p.flag("--stop-on-error", "stop at the first trial that throws (default: store it as 'error')");
+  p.flag("--no-stop-quality",
+         "do not evaluate stops by their counterfactual continuation (overrides the sweep file)");
   p.flag("--dry-run", "print the expanded trials and exit; nothing is written");
   p.flag("--fake-trials", "replace the simulator by a fast deterministic fake (pipeline tests)");
   p.epilog(
@@ -98,6 +101,8 @@ int run_sweep(int argc, char** argv) {
       "SIGTERM) lets the running trials finish and exits 130; kill -9 loses no committed trial.\n"
       "Either way, run again with --resume. A trial that throws (e.g. the planner cannot grasp)\n"
       "is stored with outcome 'error' and its message, and --resume retries it.\n"
+      "Every stop is evaluated by a counterfactual continuation with stops disabled (one more\n"
+      "trial per stop; sweep-file key stop_quality) and the verdict stored with the trial.\n"
       "Merge shard databases with `fingerbench merge`.\n");
   const Args args = p.parse(argc, argv);
   const auto jobs = args.integer("--jobs");
@@ -113,6 +118,13 @@ int run_sweep(int argc, char** argv) {
   job.run.jobs = static_cast<int>(jobs);
   job.run.shard = shard_argument(args);
   job.run.stop_on_error = args.flag("--stop-on-error");
+  job.stop_quality = !args.flag("--no-stop-quality");
+  job.run.stop_evaluator = fake ? bench::StopEvaluator{bench::fake_stop_quality}
+                                : bench::StopEvaluator{[](const sim::TrialRequest& request,
+                                                          const sim::TrialResult& result,
+                                                          const sim::StopQualityOptions& options) {
+                                    return sim::evaluate_stop(request, result, options);
+                                  }};
   if (args.flag("--dry-run")) {
     print_plan(bench::load_sweep(job.sweep_file, job.sets, validate), job.run.shard);
     return 0;
@@ -138,6 +150,10 @@ int run_sweep(int argc, char** argv) {
             << "; " << bench::format_duration(s.wall_s) << " wall, database writes " << std::fixed
             << std::setprecision(2) << (s.wall_s > 0 ? 100.0 * s.db_write_s / s.wall_s : 0.0)
             << " % of it -> " << job.out.string() << "\n";
+  if (s.counterfactual_wall_s > 0.0) {
+    std::cerr << "sweep: " << s.stops_evaluated << " stops evaluated by a counterfactual ("
+              << bench::format_duration(s.counterfactual_wall_s) << " of trial time)\n";
+  }
   if (s.errors > 0) {
     std::cerr << "sweep: warning: " << s.errors << " trials threw and are stored with outcome "
               << "'error' (--resume runs them again); the first: " << s.first_error << "\n";
@@ -151,6 +167,8 @@ int run_sweep(int argc, char** argv) {
     bench::write_report(job.out, *dir, options);
     if (!options.plot_warning.empty())
       std::cerr << "report: warning: " << options.plot_warning << "\n";
+    if (!options.figure_warning.empty())
+      std::cerr << "report: warning: figures: " << options.figure_warning << "\n";
     std::cerr << "report: " << *dir << "/report.md, " << *dir << "/report.html\n";
   }
   return 0;

@@ -1,9 +1,7 @@
 #include "fingerbench/bench/report.hpp"
 
-#include <spawn.h>
-#include <sys/wait.h>
-
 #include <algorithm>
+#include <cctype>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
@@ -11,21 +9,21 @@
 #include <fstream>
 #include <functional>
 #include <map>
+#include <optional>
 #include <set>
 #include <sstream>
 
 #include <nlohmann/json.hpp>
 
 #include "fingerbench/bench/sqlite.hpp"
+#include "fingerbench/bench/subprocess.hpp"
 #include "fingerbench/io/files.hpp"
-
-extern char** environ;
 
 namespace fingerbench::bench {
 namespace {
 
 struct Accumulator {
-  int trials = 0, errors = 0, success = 0, stop = 0, drop = 0, timeouts = 0;
+  int trials = 0, errors = 0, success = 0, stop = 0, drop = 0, timeouts = 0, faults = 0;
   std::vector<double> slip, goal, peak;
   double readjustments = 0.0;
   void add(const std::string& outcome, double slip_mm, double goal_mm, double peak_kpa,
@@ -41,6 +39,8 @@ struct Accumulator {
       ++stop;
     } else if (outcome == "dropped") {
       ++drop;
+    } else if (outcome == "fault") {
+      ++faults;
     } else {
       ++timeouts;
     }
@@ -60,6 +60,7 @@ struct Accumulator {
     g.stop = wilson_interval(stop, trials);
     g.drop = wilson_interval(drop, trials);
     g.timeouts = timeouts;
+    g.faults = faults;
     g.median_slip_mm = median(slip);
     g.median_goal_error_mm = median(goal);
     g.median_peak_pressure_kpa = median(peak);
@@ -67,6 +68,52 @@ struct Accumulator {
     return g;
   }
 };
+
+struct StopAccumulator {
+  int stops = 0, evaluated = 0, justified = 0, not_evaluated = 0, not_asked = 0, dropped = 0;
+  std::vector<double> slip;
+  void add(std::optional<std::int64_t> was_evaluated, bool was_justified,
+           const std::string& counterfactual_outcome, double counterfactual_slip_mm) {
+    ++stops;
+    if (!was_evaluated) {
+      ++not_asked;
+    } else if (*was_evaluated == 0) {
+      ++not_evaluated;
+    } else {
+      ++evaluated;
+      justified += was_justified ? 1 : 0;
+      dropped += counterfactual_outcome == "dropped" ? 1 : 0;
+      slip.push_back(counterfactual_slip_mm);
+    }
+  }
+  StopQualitySummary summary(std::string policy, std::string object) const {
+    StopQualitySummary s;
+    s.policy = std::move(policy);
+    s.object = std::move(object);
+    s.stops = stops;
+    s.evaluated = evaluated;
+    s.not_evaluated = not_evaluated;
+    s.not_asked = not_asked;
+    s.justified = wilson_interval(justified, evaluated);
+    s.unjustified = evaluated - justified;
+    s.counterfactual_dropped = dropped;
+    s.median_counterfactual_slip_mm = median(slip);
+    return s;
+  }
+};
+
+// Notes differ in their event numbers ("diverged at event 12"); grouped with the numbers as N.
+std::string note_kind(const std::string& note) {
+  std::string kind;
+  for (std::size_t i = 0; i < note.size(); ++i) {
+    if (std::isdigit(static_cast<unsigned char>(note[i])) == 0) {
+      kind += note[i];
+    } else if (i == 0 || std::isdigit(static_cast<unsigned char>(note[i - 1])) == 0) {
+      kind += 'N';
+    }
+  }
+  return kind;
+}
 
 // Numbers sort numerically, before any text.
 bool friction_less(const std::string& a, const std::string& b) {
@@ -126,9 +173,10 @@ std::vector<std::string> group_header(bool detailed) {
     h.emplace_back("object");
     h.emplace_back("friction");
   }
-  for (const char* c : {"n", "success % [95 % CI]", "stop % [95 % CI]", "drop % [95 % CI]",
-                        "timeouts", "errors", "median slip (mm)", "median goal error (mm)",
-                        "median peak pressure (kPa)", "readjustments / trial"}) {
+  for (const char* c :
+       {"n", "success % [95 % CI]", "stop % [95 % CI]", "drop % [95 % CI]", "timeouts", "faults",
+        "errors", "median slip (mm)", "median goal error (mm)", "median peak pressure (kPa)",
+        "readjustments / trial"}) {
     h.emplace_back(c);
   }
   return h;
@@ -145,6 +193,7 @@ std::vector<std::string> group_row(const GroupSummary& g, bool detailed) {
   r.push_back(rate(g.stop));
   r.push_back(rate(g.drop));
   r.push_back(std::to_string(g.timeouts));
+  r.push_back(std::to_string(g.faults));
   r.push_back(std::to_string(g.errors));
   r.push_back(fixed(g.median_slip_mm, 2));
   r.push_back(fixed(g.median_goal_error_mm, 2));
@@ -215,6 +264,59 @@ std::vector<std::vector<std::string>> group_rows(const std::vector<GroupSummary>
   return rows;
 }
 
+// Markdown emphasis and code marks dropped, for the HTML report.
+std::string plain_text(std::string text) {
+  std::erase(text, '*');
+  std::erase(text, '`');
+  return text;
+}
+
+std::vector<std::string> stop_header(bool detailed) {
+  std::vector<std::string> h{"policy"};
+  if (detailed) h.emplace_back("object");
+  for (const char* c :
+       {"stops", "evaluated", "justified % [95 % CI]", "justified", "unjustified",
+        "counterfactual drops", "median counterfactual slip (mm)", "not evaluated", "not asked"}) {
+    h.emplace_back(c);
+  }
+  return h;
+}
+
+std::vector<std::vector<std::string>> stop_rows(const std::vector<StopQualitySummary>& groups,
+                                                bool detailed) {
+  std::vector<std::vector<std::string>> rows;
+  for (const auto& g : groups) {
+    std::vector<std::string> r{g.policy};
+    if (detailed) r.push_back(g.object);
+    r.push_back(std::to_string(g.stops));
+    r.push_back(std::to_string(g.evaluated));
+    r.push_back(g.evaluated > 0 ? rate(g.justified) : "–");
+    r.push_back(std::to_string(g.justified.successes));
+    r.push_back(std::to_string(g.unjustified));
+    r.push_back(std::to_string(g.counterfactual_dropped));
+    r.push_back(fixed(g.median_counterfactual_slip_mm, 2));
+    r.push_back(std::to_string(g.not_evaluated));
+    r.push_back(std::to_string(g.not_asked));
+    rows.push_back(std::move(r));
+  }
+  return rows;
+}
+
+std::string stop_explanation(const ReportData& d) {
+  std::string rules;
+  for (const auto& r : d.stop_rules) rules += (rules.empty() ? "" : "; ") + r;
+  return "Every stop (`weak_contact_stop`, `pressure_change_stop`) is re-run as a counterfactual: "
+         "the same trial (scenario, parameters, seed) with the policy's stop-free variant, "
+         "bit-identical up to the stop frame, where it goes on instead of stopping. A stop is "
+         "**justified** when the counterfactual " +
+         (rules.empty() ? std::string("dropped the object or slipped beyond the tolerance")
+                        : "met the rule \"" + rules + "\"") +
+         "; otherwise it was **unjustified** (the object would have been kept). Justified % is "
+         "over the evaluated stops, with 95 % Wilson intervals. Not evaluated: the policy has no "
+         "stop-free variant with an identical prefix, or the counterfactual diverged before the "
+         "stop. Not asked: the sweep ran with stop quality off.";
+}
+
 std::vector<std::string> experiment_header() {
   return {"run",          "shard", "jobs", "status",   "started", "finished",
           "git revision", "host",  "CPU",  "compiler", "Bullet",  "fingerbench"};
@@ -239,10 +341,18 @@ std::string summary_line(const ReportData& d) {
 constexpr const char* kDefinitions =
     "Success: the task completed (outcome `completed`). Stop: the policy stopped the task "
     "(`weak_contact_stop` or `pressure_change_stop`). Drop: the object fell (`dropped`). "
+    "Faults: the hand reported a fault and the task ended safely (`fault`). "
     "Errors: trials that threw (e.g. the planner could not reach the object); they are not "
     "counted in n, the rates or the medians. "
     "Intervals are 95 % Wilson score intervals. Peak pressure: the highest maximum pressure "
     "of any finger during the trial.";
+
+constexpr const char* kFigureIntro =
+    "The layout of the paper's Figure 6 for a few trials: motor counts against time above, each "
+    "finger's maximum pressure below with its readjustment (dashed) and safety (dotted) "
+    "thresholds, readjustments (triangles) and the stop (red cross). Chosen in plan order: the "
+    "first stop of each policy, then the first completed trial, then the first drop (or the "
+    "trials given with --figure-trial).";
 
 std::vector<Plot> read_manifest(const std::filesystem::path& file) {
   std::vector<Plot> plots;
@@ -257,16 +367,38 @@ std::vector<Plot> read_manifest(const std::filesystem::path& file) {
   return plots;
 }
 
-// Runs argv without a shell; returns the exit status (or -1 when it could not start).
-int run_program(const std::vector<std::string>& args) {
-  std::vector<char*> argv;
-  for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-  argv.push_back(nullptr);
-  pid_t pid = 0;
-  if (posix_spawn(&pid, argv[0], nullptr, nullptr, argv.data(), environ) != 0) return -1;
-  int status = 0;
-  if (waitpid(pid, &status, 0) < 0) return -1;
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+void add_stop_quality(const Database& db, const std::vector<std::string>& policies,
+                      const std::vector<std::string>& objects, ReportData& d) {
+  std::map<std::string, StopAccumulator> per_policy;
+  std::map<std::pair<std::string, std::string>, StopAccumulator> per_object;
+  std::set<std::string> rules;
+  std::map<std::string, int> notes;
+  Statement q(db,
+              "SELECT policy, object, stop_evaluated, stop_justified, counterfactual_outcome, "
+              "counterfactual_slip_mm, stop_rule, stop_note FROM trials WHERE outcome IN "
+              "('weak_contact_stop', 'pressure_change_stop') ORDER BY trial_index");
+  while (q.step()) {
+    const std::optional<std::int64_t> evaluated =
+        q.is_null(2) ? std::nullopt : std::optional<std::int64_t>(q.int64(2));
+    const bool justified = !q.is_null(3) && q.int64(3) != 0;
+    per_policy[q.text(0)].add(evaluated, justified, q.text(4), q.real(5));
+    per_object[{q.text(0), q.text(1)}].add(evaluated, justified, q.text(4), q.real(5));
+    if (!q.is_null(6)) rules.insert(q.text(6));
+    if (evaluated && *evaluated == 0) ++notes[note_kind(q.text(7))];
+  }
+  for (const auto& p : policies) {
+    const auto it = per_policy.find(p);
+    d.stops_by_policy.push_back(it == per_policy.end() ? StopAccumulator{}.summary(p, "")
+                                                       : it->second.summary(p, ""));
+    for (const auto& o : objects) {
+      if (const auto g = per_object.find({p, o}); g != per_object.end())
+        d.stops_by_policy_object.push_back(g->second.summary(p, o));
+    }
+  }
+  d.stop_rules.assign(rules.begin(), rules.end());
+  d.stop_notes.assign(notes.begin(), notes.end());
+  std::stable_sort(d.stop_notes.begin(), d.stop_notes.end(),
+                   [](const auto& a, const auto& b) { return a.second > b.second; });
 }
 
 }  // namespace
@@ -357,10 +489,12 @@ ReportData compute_report(const std::filesystem::path& db_path) {
       }
     }
   }
+  add_stop_quality(db, policies, objects, d);
   return d;
 }
 
-std::string report_markdown(const ReportData& d, const std::vector<Plot>& plots) {
+std::string report_markdown(const ReportData& d, const std::vector<Plot>& plots,
+                            const std::vector<Figure>& figures) {
   std::ostringstream out;
   out << "# fingerbench report: " << d.identity.name << "\n\n" << summary_line(d) << "\n\n";
   if (!d.identity.swept_keys.empty()) {
@@ -374,6 +508,19 @@ std::string report_markdown(const ReportData& d, const std::vector<Plot>& plots)
       << markdown_table(group_header(false), group_rows(d.by_policy, false))
       << "\n## By policy, object and friction\n\n"
       << markdown_table(group_header(true), group_rows(d.by_policy_object_friction, true));
+  out << "\n## Stop quality\n\n" << stop_explanation(d) << "\n\n";
+  if (d.stops_by_policy_object.empty()) {
+    out << "No trial stopped.\n";
+  } else {
+    out << "### By policy\n\n"
+        << markdown_table(stop_header(false), stop_rows(d.stops_by_policy, false))
+        << "\n### By policy and object\n\n"
+        << markdown_table(stop_header(true), stop_rows(d.stops_by_policy_object, true));
+    if (!d.stop_notes.empty()) {
+      out << "\nWhy stops were not evaluated:\n\n";
+      for (const auto& [note, n] : d.stop_notes) out << "* " << n << " × " << note << "\n";
+    }
+  }
   if (!plots.empty()) {
     out << "\n## Plots\n";
     for (const auto& p : plots) {
@@ -381,11 +528,19 @@ std::string report_markdown(const ReportData& d, const std::vector<Plot>& plots)
           << p.caption << "\n";
     }
   }
+  if (!figures.empty()) {
+    out << "\n## Chosen trials (Figure 6 layout)\n\n" << kFigureIntro << "\n";
+    for (const auto& f : figures) {
+      out << "\n### " << f.title << "\n\n![" << f.title << "](" << f.file << ")\n\n"
+          << f.caption << "\n";
+    }
+  }
   out << "\n## Runs (provenance)\n\n" << markdown_table(experiment_header(), experiment_rows(d));
   return out.str();
 }
 
-std::string report_html(const ReportData& d, const std::vector<Plot>& plots) {
+std::string report_html(const ReportData& d, const std::vector<Plot>& plots,
+                        const std::vector<Figure>& figures) {
   std::ostringstream out;
   const auto title = html_escape("fingerbench report: " + d.identity.name);
   const std::string summary = "Sweep <b>" + html_escape(d.identity.name) + "</b> (plan " +
@@ -403,11 +558,35 @@ std::string report_html(const ReportData& d, const std::vector<Plot>& plots) {
       << html_table(group_header(false), group_rows(d.by_policy, false))
       << "<h2>By policy, object and friction</h2>\n"
       << html_table(group_header(true), group_rows(d.by_policy_object_friction, true));
+  out << "<h2>Stop quality</h2>\n<p>" << html_escape(plain_text(stop_explanation(d))) << "</p>\n";
+  if (d.stops_by_policy_object.empty()) {
+    out << "<p>No trial stopped.</p>\n";
+  } else {
+    out << "<h3>By policy</h3>\n"
+        << html_table(stop_header(false), stop_rows(d.stops_by_policy, false))
+        << "<h3>By policy and object</h3>\n"
+        << html_table(stop_header(true), stop_rows(d.stops_by_policy_object, true));
+    if (!d.stop_notes.empty()) {
+      out << "<p>Why stops were not evaluated:</p>\n<ul>\n";
+      for (const auto& [note, n] : d.stop_notes)
+        out << "<li>" << n << " × " << html_escape(note) << "</li>\n";
+      out << "</ul>\n";
+    }
+  }
   if (!plots.empty()) {
     out << "<h2>Plots</h2>\n";
     for (const auto& p : plots) {
       out << "<h3>" << html_escape(p.title) << "</h3>\n<figure><img src=\"" << html_escape(p.file)
           << "\" alt=\"" << html_escape(p.title) << "\"><figcaption>" << html_escape(p.caption)
+          << "</figcaption></figure>\n";
+    }
+  }
+  if (!figures.empty()) {
+    out << "<h2>Chosen trials (Figure 6 layout)</h2>\n<p>" << html_escape(plain_text(kFigureIntro))
+        << "</p>\n";
+    for (const auto& f : figures) {
+      out << "<h3>" << html_escape(f.title) << "</h3>\n<figure><img src=\"" << html_escape(f.file)
+          << "\" alt=\"" << html_escape(f.title) << "\"><figcaption>" << html_escape(f.caption)
           << "</figcaption></figure>\n";
     }
   }
@@ -435,8 +614,14 @@ ReportData write_report(const std::filesystem::path& db, const std::filesystem::
                              " with " + options.python.string() + "); the report has no plots";
     }
   }
-  io::write_text_file_atomically(out_dir / "report.md", report_markdown(data, plots));
-  io::write_text_file_atomically(out_dir / "report.html", report_html(data, plots));
+  std::vector<Figure> figures;
+  if (options.plots && options.figures.enabled) {
+    FigureOptions figure_options = options.figures;
+    figure_options.python = options.python;
+    figures = write_figures(db, out_dir, figure_options, options.figure_warning);
+  }
+  io::write_text_file_atomically(out_dir / "report.md", report_markdown(data, plots, figures));
+  io::write_text_file_atomically(out_dir / "report.html", report_html(data, plots, figures));
   return data;
 }
 

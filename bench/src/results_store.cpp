@@ -11,7 +11,9 @@
 namespace fingerbench::bench {
 namespace {
 
-// Schema version 1; documented in results/README.md. Keep both in step.
+// Schema version 2; documented in results/README.md. Keep both in step. Columns added after
+// version 1 are at the end of their tables (kUpgradeTo2 adds them there), so a fresh and an
+// upgraded database have the same column order.
 constexpr const char* kSchema = R"sql(
 CREATE TABLE meta (
   key TEXT PRIMARY KEY,
@@ -58,13 +60,23 @@ CREATE TABLE trials (
   wall_time_s REAL,
   physics_wall_s REAL,
   params_json TEXT NOT NULL,
-  error TEXT
+  error TEXT,
+  stop_evaluated INTEGER,
+  stop_justified INTEGER,
+  stop_rule TEXT,
+  counterfactual_policy TEXT,
+  counterfactual_outcome TEXT,
+  counterfactual_slip_mm REAL,
+  counterfactual_contact_breaks INTEGER,
+  counterfactual_wall_s REAL,
+  stop_note TEXT
 );
 CREATE TABLE trial_params (
   trial_index INTEGER NOT NULL REFERENCES trials(trial_index),
   key TEXT NOT NULL,
   value TEXT NOT NULL,
   swept INTEGER NOT NULL,
+  position INTEGER,
   PRIMARY KEY (trial_index, key)
 ) WITHOUT ROWID;
 CREATE INDEX trial_params_by_key ON trial_params(key, value);
@@ -93,6 +105,21 @@ CREATE TABLE trial_events (
 ) WITHOUT ROWID;
 )sql";
 
+// Version 1 -> 2: the stop quality columns and the override order.
+constexpr const char* kUpgradeTo2 = R"sql(
+ALTER TABLE trials ADD COLUMN stop_evaluated INTEGER;
+ALTER TABLE trials ADD COLUMN stop_justified INTEGER;
+ALTER TABLE trials ADD COLUMN stop_rule TEXT;
+ALTER TABLE trials ADD COLUMN counterfactual_policy TEXT;
+ALTER TABLE trials ADD COLUMN counterfactual_outcome TEXT;
+ALTER TABLE trials ADD COLUMN counterfactual_slip_mm REAL;
+ALTER TABLE trials ADD COLUMN counterfactual_contact_breaks INTEGER;
+ALTER TABLE trials ADD COLUMN counterfactual_wall_s REAL;
+ALTER TABLE trials ADD COLUMN stop_note TEXT;
+ALTER TABLE trial_params ADD COLUMN position INTEGER;
+UPDATE meta SET value = '2' WHERE key = 'schema_version';
+)sql";
+
 void configure_connection(Database& db) {
   // WAL + NORMAL: a commit is durable against a crash of the process (kill -9), and writers do
   // not block readers such as a report run during a sweep.
@@ -111,6 +138,8 @@ std::string meta_value(const Database& db, const std::string& key) {
 
 // The columns from stop_finger to physics_wall_s: NULL for a trial that threw.
 constexpr int kResultColumns = 1 + 2 + 4 * core::kFingerCount + 3;
+// The stop quality columns, from stop_evaluated to stop_note.
+constexpr int kStopColumns = 9;
 
 // The override's value, or "" when the request does not set it (an errored trial's object and
 // policy columns; the simulator would have named the scenario's defaults).
@@ -122,13 +151,51 @@ std::string value_of(const PlannedTrial& p, const std::string& key) {
 }
 
 void insert_params(const PlannedTrial& p, const std::set<std::string>& swept, Statement& param) {
+  std::int64_t position = 0;  // the override order: re-running a trial needs it
   for (const auto& [key, value] : p.request.overrides) {
     RowBinder(param)
         .add(static_cast<std::int64_t>(p.index))
         .add(std::string_view(key))
         .add(std::string_view(value))
-        .add(static_cast<std::int64_t>(swept.count(key)));
+        .add(static_cast<std::int64_t>(swept.count(key)))
+        .add(position++);
     param.run();
+  }
+}
+
+// NULL throughout when the trial was not a stop or stop quality was off.
+void add_stop_columns(RowBinder& row, const std::optional<StopRecord>& stop) {
+  if (!stop) {
+    for (int i = 0; i < kStopColumns; ++i) row.null();
+    return;
+  }
+  const sim::StopQuality& q = stop->quality;
+  row.add(std::int64_t{q.evaluated ? 1 : 0});
+  if (q.evaluated) {
+    row.add(std::int64_t{q.justified ? 1 : 0}).add(std::string_view(stop->rule));
+  } else {
+    row.null().null();
+  }
+  if (q.counterfactual_policy.empty()) {
+    row.null();
+  } else {
+    row.add(std::string_view(q.counterfactual_policy));
+  }
+  if (q.evaluated) {
+    std::int64_t breaks = 0;
+    for (const int b : q.counterfactual_contact_breaks) breaks += b;
+    row.add(std::string_view(sim::to_string(q.counterfactual_outcome)))
+        .add(q.counterfactual_slip_mm)
+        .add(breaks);
+  } else {
+    row.null().null().null();
+  }
+  row.add(stop->wall_s);
+  const std::string& note = stop->error.empty() ? q.note : stop->error;
+  if (note.empty()) {
+    row.null();
+  } else {
+    row.add(std::string_view(note));
   }
 }
 
@@ -147,6 +214,7 @@ void insert_trial(std::int64_t experiment_id, const TrialRecord& t,
     row.add(std::string_view("error"));
     for (int i = 0; i < kResultColumns; ++i) row.null();
     row.add(std::string_view("{}")).add(std::string_view(t.error));
+    add_stop_columns(row, std::nullopt);
     trial.run();
     insert_params(p, swept, param);
     return;
@@ -169,6 +237,7 @@ void insert_trial(std::int64_t experiment_id, const TrialRecord& t,
   for (const double v : m.max_pressure_kpa) row.add(v);
   row.add(r.sim_time_s).add(r.wall_time_s).add(r.physics_wall_s);
   row.add(std::string_view(r.params.is_null() ? std::string("{}") : r.params.dump())).null();
+  add_stop_columns(row, t.stop);
   trial.run();
   insert_params(p, swept, param);
   std::int64_t n = 0;
@@ -203,6 +272,18 @@ PlanIdentity identity_of(const SweepPlan& plan) {
 void create_schema(Database& db) {
   Transaction tx(db);
   db.exec(kSchema);
+  tx.commit();
+}
+
+void upgrade_schema(Database& db) {
+  const auto version = meta_value(db, "schema_version");
+  if (version == std::to_string(kSchemaVersion)) return;
+  if (version != "1") {
+    throw SqliteError(db.path().string() + ": schema version " + version +
+                      ", this fingerbench reads versions 1 and " + std::to_string(kSchemaVersion));
+  }
+  Transaction tx(db);
+  db.exec(kUpgradeTo2);
   tx.commit();
 }
 
@@ -251,11 +332,7 @@ ResultsStore ResultsStore::create(const std::filesystem::path& path, const PlanI
 ResultsStore ResultsStore::open(const std::filesystem::path& path, const PlanIdentity* expected) {
   if (!std::filesystem::exists(path)) throw SqliteError(path.string() + ": no such database");
   Database db(path, Database::Mode::ReadWrite);
-  const auto version = meta_value(db, "schema_version");
-  if (version != std::to_string(kSchemaVersion)) {
-    throw SqliteError(path.string() + ": schema version " + version + ", expected " +
-                      std::to_string(kSchemaVersion));
-  }
+  upgrade_schema(db);
   configure_connection(db);
   ResultsStore store(std::move(db));
   if (expected != nullptr) {
@@ -342,8 +419,10 @@ void ResultsStore::write_trials(std::int64_t experiment_id, std::span<const Tria
   Transaction tx(db_);
   Statement trial(db_,
                   "INSERT INTO trials VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, "
-                  "?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
-  Statement param(db_, "INSERT INTO trial_params(trial_index, key, value, swept) VALUES (?,?,?,?)");
+                  "?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
+  Statement param(db_,
+                  "INSERT INTO trial_params(trial_index, key, value, swept, position) "
+                  "VALUES (?,?,?,?,?)");
   Statement series(db_, "INSERT INTO trial_series VALUES (?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?)");
   Statement event(db_, "INSERT INTO trial_events VALUES (?,?,?,?,?,?,?,?,?,?,?,?)");
   for (const auto& t : trials) insert_trial(experiment_id, t, swept, trial, param, series, event);

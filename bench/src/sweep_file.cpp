@@ -166,6 +166,21 @@ std::vector<std::uint64_t> read_seeds(const io::ConfigValue& v, std::uint64_t sw
   return seeds;
 }
 
+// `stop_quality: BOOL` or a mapping of sim::StopQualityOptions fields (which turns it on).
+void read_stop_quality(const io::ConfigValue& v, SweepSpec& spec) {
+  if (!v.node().IsMap()) {
+    spec.stop_quality = v.as_bool();
+    return;
+  }
+  const io::ConfigMap m = v.as_mapping();
+  spec.stop_quality = true;
+  spec.stop_quality_options.slip_tolerance_mm =
+      m.non_negative("slip_tolerance_mm", spec.stop_quality_options.slip_tolerance_mm);
+  spec.stop_quality_options.contact_break_justifies =
+      m.boolean("contact_break_justifies", spec.stop_quality_options.contact_break_justifies);
+  m.finish();
+}
+
 std::string join_keys(const std::vector<std::string>& keys) {
   std::string joined;
   for (const auto& k : keys) joined += (joined.empty() ? "" : ".") + k;
@@ -190,6 +205,7 @@ SweepSpec parse_sweep(std::string_view text, const std::string& source_name,
       root.integer("seed", 0, 0, std::numeric_limits<std::int64_t>::max()));
   if (const auto seeds = root.find("seeds")) spec.seeds = read_seeds(*seeds, spec.seed);
   spec.record_series = root.boolean("record_series", false);
+  if (const auto stop_quality = root.find("stop_quality")) read_stop_quality(*stop_quality, spec);
   if (const auto base = root.optional_mapping("base")) {
     for (const auto& [key, value] : base->entries()) {
       check_key(key, value);

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <condition_variable>
+#include <cstdio>
 #include <exception>
 #include <mutex>
 #include <optional>
@@ -27,6 +28,22 @@ std::string describe(const PlannedTrial& t) {
   return s + ")";
 }
 
+// The stop's counterfactual, on the worker thread; a failure is a result too (stored as a note).
+StopRecord evaluate(const StopEvaluator& evaluator, const sim::StopQualityOptions& options,
+                    const sim::TrialRequest& request, const sim::TrialResult& result) {
+  StopRecord record;
+  record.rule = stop_rule(options);
+  const auto start = Clock::now();
+  try {
+    record.quality = evaluator(request, result, options);
+  } catch (const std::exception& e) {
+    record.quality = {};
+    record.error = std::string("the counterfactual threw: ") + e.what();
+  }
+  record.wall_s = seconds_since(start);
+  return record;
+}
+
 // The queue between the workers and the writer.
 struct Handoff {
   std::mutex mutex;
@@ -45,7 +62,9 @@ class WorkerPool {
         trial_(trial),
         handoff_(handoff),
         cancel_(options.cancel),
-        stop_on_error_(options.stop_on_error) {
+        stop_on_error_(options.stop_on_error),
+        stop_evaluator_(options.stop_evaluator),
+        stop_options_(options.stop_options) {
     handoff_.running_workers = jobs;
     for (int i = 0; i < jobs; ++i) threads_.emplace_back([this] { work(); });
   }
@@ -66,13 +85,16 @@ class WorkerPool {
       const std::size_t i = next_.fetch_add(1);
       if (i >= pending_.size()) break;
       try {
-        TrialRecord record{pending_[i], trial_(pending_[i]->request), {}};
+        const sim::TrialRequest& request = pending_[i]->request;
+        TrialRecord record{pending_[i], trial_(request), {}, std::nullopt};
+        if (stop_evaluator_ && sim::is_stop(record.result.outcome))
+          record.stop = evaluate(stop_evaluator_, stop_options_, request, record.result);
         const std::lock_guard lock(handoff_.mutex);
         handoff_.ready.push_back(std::move(record));
         handoff_.ready_or_idle.notify_one();
       } catch (const std::exception& e) {
         if (!stop_on_error_) {
-          TrialRecord record{pending_[i], {}, e.what()};
+          TrialRecord record{pending_[i], {}, e.what(), std::nullopt};
           const std::lock_guard lock(handoff_.mutex);
           handoff_.ready.push_back(std::move(record));
           handoff_.ready_or_idle.notify_one();
@@ -105,12 +127,21 @@ class WorkerPool {
   Handoff& handoff_;
   const std::atomic<bool>* cancel_;
   bool stop_on_error_;
+  const StopEvaluator& stop_evaluator_;
+  sim::StopQualityOptions stop_options_;
   std::atomic<std::size_t> next_{0};
   std::atomic<bool> stop_{false};
   std::vector<std::thread> threads_;
 };
 
 }  // namespace
+
+std::string stop_rule(const sim::StopQualityOptions& options) {
+  char tolerance[32];
+  std::snprintf(tolerance, sizeof tolerance, "%g", options.slip_tolerance_mm);
+  return std::string("dropped") + (options.contact_break_justifies ? ", " : " or ") + "slip > " +
+         tolerance + " mm" + (options.contact_break_justifies ? " or a new contact break" : "");
+}
 
 RunStats run_trials(const SweepPlan& plan, const TrialFunction& trial, ResultsStore& store,
                     std::int64_t experiment_id, const RunOptions& options) {
@@ -162,6 +193,10 @@ RunStats run_trials(const SweepPlan& plan, const TrialFunction& trial, ResultsSt
         stats.ran += batch.size();
         for (const auto& r : batch) {
           stats.trial_wall_s += r.result.wall_time_s;
+          if (r.stop) {
+            stats.counterfactual_wall_s += r.stop->wall_s;
+            stats.stops_evaluated += r.stop->quality.evaluated ? 1 : 0;
+          }
           if (r.error.empty()) continue;
           if (stats.errors++ == 0) stats.first_error = describe(*r.planned) + ": " + r.error;
         }
@@ -205,10 +240,13 @@ SweepJobResult execute_sweep(const SweepJob& job, const TrialFunction& trial,
   record.provenance = collect_provenance();
   const auto experiment = store.begin_experiment(record);
 
+  RunOptions run = job.run;
+  if (!job.stop_quality || !loaded.spec.stop_quality) run.stop_evaluator = {};
+  run.stop_options = loaded.spec.stop_quality_options;
   SweepJobResult result;
   result.plan_trials = loaded.plan.trials.size();
   try {
-    result.stats = run_trials(loaded.plan, trial, store, experiment, job.run);
+    result.stats = run_trials(loaded.plan, trial, store, experiment, run);
   } catch (...) {
     store.end_experiment(experiment, "failed");
     throw;

@@ -3,7 +3,8 @@
 motor counts over time above, maximum pressure per finger over time below, with each finger's
 readjustment (dashed) and safety (dotted) thresholds and the decision events marked.
 
-usage: figure6.py DIR   (reads DIR/series.csv and DIR/summary.json, writes DIR/figure.png)
+usage: figure6.py DIR [DIR...]   (reads DIR/series.csv and DIR/summary.json, writes DIR/figure.png;
+                                  `fingerbench report` passes the folders of its chosen trials)
 """
 import csv
 import json
@@ -23,15 +24,17 @@ def main(folder):
         summary = json.load(f)
     rows = list(csv.DictReader(open(os.path.join(folder, "series.csv"))))
     if not rows:
-        sys.exit("figure6.py: %s/series.csv has no rows" % folder)
+        raise ValueError("series.csv has no rows")
     t = [float(r["time_s"]) for r in rows]
     fig, (ax_counts, ax_p) = plt.subplots(2, 1, sharex=True, figsize=(9, 7))
     for f in "123":
         ax_counts.plot(t, [int(r["F" + f]) for r in rows], color=COLOURS[f], label="F" + f)
         ax_p.plot(t, [float(r["p%s_kpa" % f]) for r in rows], color=COLOURS[f], label="F" + f)
-        th = summary["params"]["thresholds"]["F" + f]
-        ax_p.axhline(th["readjust_kpa"], color=COLOURS[f], ls="--", lw=0.8)
-        ax_p.axhline(th["safety_kpa"], color=COLOURS[f], ls=":", lw=0.8)
+        # Absent from a database of fake trials, whose params hold only the overrides.
+        th = summary.get("params", {}).get("thresholds", {}).get("F" + f)
+        if isinstance(th, dict) and "readjust_kpa" in th and "safety_kpa" in th:
+            ax_p.axhline(th["readjust_kpa"], color=COLOURS[f], ls="--", lw=0.8)
+            ax_p.axhline(th["safety_kpa"], color=COLOURS[f], ls=":", lw=0.8)
     # Phase boundaries, as the paper's text describes them (close, lift, task, hold).
     last = None
     for r, ti in zip(rows, t):
@@ -63,10 +66,18 @@ def main(folder):
     fig.tight_layout()
     tmp = os.path.join(folder, ".figure.png.tmp")
     fig.savefig(tmp, dpi=110, format="png")
+    plt.close(fig)
     os.replace(tmp, os.path.join(folder, "figure.png"))
 
 
 if __name__ == "__main__":
-    if len(sys.argv) != 2:
+    if len(sys.argv) < 2:
         sys.exit(__doc__)
-    main(sys.argv[1])
+    failed = 0
+    for folder in sys.argv[1:]:
+        try:
+            main(folder)
+        except (OSError, KeyError, ValueError) as e:  # the other folders still get their figure
+            print("figure6.py: %s: %s" % (folder, e), file=sys.stderr)
+            failed += 1
+    sys.exit(1 if failed else 0)

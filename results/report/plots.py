@@ -8,10 +8,11 @@ Writes PNGs into DIR and, with --manifest, a JSON list of {file, title, caption}
 `fingerbench report` embeds:
   success_vs_friction.png  success rate (95 % Wilson interval) against friction, one line per policy
   slip_by_policy.png       distribution of slip per policy (box plot, points beyond the whiskers)
+  stop_quality.png         justified, unjustified and not evaluated stops per policy
   heatmap_A__B.png         success rate over every pair of swept axes (up to 6 pairs)
-  figure6.png              per-finger maximum pressure against time of chosen trials, with the
-                           policy's readjust/stop events (only when the sweep recorded series)
 Reads only the database (or CSV); needs matplotlib and numpy (Debian's python3-matplotlib).
+The Figure-6 plots of chosen trials are drawn by results/plots/figure6.py (`fingerbench report`
+writes their folders).
 """
 import argparse
 import csv
@@ -31,7 +32,6 @@ import numpy as np  # noqa: E402
 
 Z95 = 1.959963984540054
 MAX_HEATMAPS = 6
-MAX_FIGURE6_TRIALS = 4
 MAX_LEVELS = 12  # numeric axes with more distinct values (random axes) are binned
 BINS = 10
 STOP_OUTCOMES = ("weak_contact_stop", "pressure_change_stop")
@@ -82,8 +82,6 @@ class Trials:
     def __init__(self):
         self.rows = []  # dicts
         self.swept = []  # swept keys, in axis order
-        self.series = {}  # trial_index -> list of (time, p1, p2, p3)
-        self.events = {}  # trial_index -> list of (time, finger, action, reason)
 
     def friction(self, row):
         return row["params"].get("object.friction", row.get("friction_in_force", ""))
@@ -97,15 +95,19 @@ def load_database(path):
     params = {}
     for index, key, value in db.execute("SELECT trial_index, key, value FROM trial_params"):
         params.setdefault(index, {})[key] = value
+    columns = {c[1] for c in db.execute("PRAGMA table_info(trials)")}
+    # Schema version 1 has no stop quality columns.
+    stop = ("stop_evaluated, stop_justified" if "stop_evaluated" in columns else "NULL, NULL")
     query = (
         "SELECT trial_index, policy, object, outcome, slip_mm, goal_error_mm,"
         " max(max_pressure_kpa_f1, max_pressure_kpa_f2, max_pressure_kpa_f3),"
-        " readjustments_f1 + readjustments_f2 + readjustments_f3, seed, params_json"
+        " readjustments_f1 + readjustments_f2 + readjustments_f3, seed, params_json, " + stop +
         " FROM trials ORDER BY trial_index")
     for r in db.execute(query):
         row = {"trial_index": r[0], "policy": r[1], "object": r[2], "outcome": r[3],
                "slip_mm": r[4], "goal_error_mm": r[5], "peak_pressure_kpa": r[6],
-               "readjustments": r[7], "seed": r[8], "params": params.get(r[0], {})}
+               "readjustments": r[7], "seed": r[8], "params": params.get(r[0], {}),
+               "stop_evaluated": r[10], "stop_justified": r[11]}
         try:
             obj = json.loads(r[9]).get("object")
             if isinstance(obj, dict) and "friction" in obj:
@@ -115,13 +117,6 @@ def load_database(path):
         if row["outcome"] != "error":  # trials that threw have no results
             t.rows.append(row)
     t.swept = [k for (k,) in db.execute("SELECT key FROM swept_keys ORDER BY position")]
-    for r in db.execute("SELECT trial_index, time_s, max_pressure_kpa_f1, max_pressure_kpa_f2,"
-                        " max_pressure_kpa_f3 FROM trial_series ORDER BY trial_index, sample"):
-        t.series.setdefault(r[0], []).append(r[1:])
-    for r in db.execute("SELECT trial_index, time_s, finger, action, reason FROM trial_events"
-                        " WHERE action IN ('readjust', 'stop', 'rebaseline')"
-                        " ORDER BY trial_index, event"):
-        t.events.setdefault(r[0], []).append(r[1:])
     db.close()
     return t
 
@@ -139,7 +134,9 @@ def load_csv(path):
                            "goal_error_mm": as_number(r["goal_error_mm"]),
                            "peak_pressure_kpa": as_number(r["peak_pressure_kpa"]),
                            "readjustments": as_number(r["readjustments_total"]),
-                           "seed": r["seed"], "params": params})
+                           "seed": r["seed"], "params": params,
+                           "stop_evaluated": as_number(r.get("stop_evaluated")),
+                           "stop_justified": as_number(r.get("stop_justified"))})
     keys = sorted({k for row in t.rows for k in row["params"]})
     t.swept = [k for k in keys if len({row["params"].get(k) for row in t.rows}) > 1]
     return t
@@ -219,6 +216,44 @@ def plot_slip(t, out):
              "line: median, whiskers: 1.5 IQR).")
 
 
+def plot_stop_quality(t, out):
+    """Stacked bars per policy: justified, unjustified and not evaluated stops."""
+    stops = [r for r in t.rows if r["outcome"] in STOP_OUTCOMES]
+    if not stops:
+        return
+    policies = ordered(r["policy"] for r in stops)
+    kinds = [("justified", "tab:green"), ("unjustified", "tab:red"),
+             ("not evaluated", "tab:grey")]
+
+    def kind(r):
+        if r["stop_evaluated"] is None or r["stop_evaluated"] == 0:
+            return "not evaluated"
+        return "justified" if r["stop_justified"] else "unjustified"
+    counts = {k: [sum(1 for r in stops if r["policy"] == p and kind(r) == k) for p in policies]
+              for k, _ in kinds}
+    fig, ax = plt.subplots(figsize=(max(5, 1.2 * len(policies) + 2), 4.5))
+    bottom = np.zeros(len(policies))
+    for k, colour in kinds:
+        ax.bar(policies, counts[k], bottom=bottom, color=colour, label=k)
+        bottom += np.array(counts[k])
+    for i, p in enumerate(policies):
+        n = counts["justified"][i] + counts["unjustified"][i]
+        if n:
+            est, low, high = wilson(counts["justified"][i], n)
+            ax.annotate("%.0f%% [%.0f, %.0f]" % (100 * est, 100 * low, 100 * high),
+                        (i, bottom[i]), ha="center", va="bottom", fontsize=8)
+    ax.set_ylim(0, 1.2 * max(bottom))  # room for the labels
+    ax.yaxis.get_major_locator().set_params(integer=True)
+    ax.set_ylabel("stops")
+    ax.grid(alpha=0.3, axis="y")
+    ax.legend(loc="upper right", fontsize=8)
+    out.save(fig, "stop_quality.png", "Stop quality",
+             "Stops per policy by the verdict of their counterfactual continuation without stops: "
+             "justified (it dropped the object or slipped beyond the tolerance), unjustified, or "
+             "not evaluated. Labels: justified share of the evaluated stops with its 95 % Wilson "
+             "interval.")
+
+
 def value_of(t, row, key):
     if key == "policy":
         return row["params"].get("policy", row["policy"])
@@ -266,60 +301,20 @@ def plot_heatmaps(t, out):
                  "shown in %d equal-width bins (labels: bin centres)." % BINS)
 
 
-def plot_figure6(t, out, chosen):
-    if not t.series:
-        return
-    if chosen:
-        indices = [i for i in chosen if i in t.series]
-    else:  # the first recorded trial of each policy
-        first = {}
-        for r in t.rows:
-            if r["trial_index"] in t.series:
-                first.setdefault(r["policy"], r["trial_index"])
-        indices = list(first.values())
-    indices = indices[:MAX_FIGURE6_TRIALS]
-    if not indices:
-        return
-    rows = {r["trial_index"]: r for r in t.rows}
-    fig, axes = plt.subplots(len(indices), 1, figsize=(8, 2.6 * len(indices)), sharex=True,
-                             squeeze=False)
-    for ax, index in zip(axes[:, 0], indices):
-        s = np.array(t.series[index], dtype=float)
-        for f in range(3):
-            ax.plot(s[:, 0], s[:, 1 + f], label="F%d" % (f + 1))
-        for time, finger, action, reason in t.events.get(index, []):
-            style = {"stop": ("red", "-"), "rebaseline": ("purple", "--")}.get(action,
-                                                                              ("grey", ":"))
-            ax.axvline(time, color=style[0], linestyle=style[1], linewidth=0.8)
-        r = rows[index]
-        ax.set_title("trial %d: %s, %s, %s" % (index, r["policy"], r["object"], r["outcome"]),
-                     fontsize=9)
-        ax.set_ylabel("max pressure (kPa)")
-        ax.grid(alpha=0.3)
-    axes[0, 0].legend(loc="upper right", fontsize=8)
-    axes[-1, 0].set_xlabel("time (s)")
-    out.save(fig, "figure6.png", "Pressure and decisions of chosen trials (Figure 6 style)",
-             "Maximum pressure per finger; dotted grey: readjustments, red: stops, dashed purple: "
-             "re-baselining.")
-
-
 def main(argv):
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     parser.add_argument("input", help="results database (.sqlite) or CSV export (.csv)")
     parser.add_argument("--out", required=True, help="directory for the PNG files")
     parser.add_argument("--manifest", help="write the list of plots as JSON here")
-    parser.add_argument("--figure6-trials", default="",
-                        help="comma-separated trial indices for figure6.png")
     args = parser.parse_args(argv)
     os.makedirs(args.out, exist_ok=True)
     t = load_csv(args.input) if args.input.endswith(".csv") else load_database(args.input)
-    chosen = [int(i) for i in args.figure6_trials.split(",") if i.strip()]
     out = Output(args.out)
     if t.rows:
         plot_success_vs_friction(t, out)
         plot_slip(t, out)
+        plot_stop_quality(t, out)
         plot_heatmaps(t, out)
-        plot_figure6(t, out, chosen)
     if args.manifest:
         temp = args.manifest + ".tmp"
         with open(temp, "w") as f:

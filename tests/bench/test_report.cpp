@@ -90,6 +90,7 @@ TEST_F(Report, WritesMarkdownAndHtmlWithTheTables) {
 TEST_F(Report, MissingPlotScriptIsAWarningNotAFailure) {
   fb::ReportOptions options;
   options.script = dir_ / "no-such-script.py";
+  options.figures.enabled = false;  // fake trials: re-running them would run real physics
   fb::write_report(dir_ / "r.sqlite", dir_ / "out2", options);
   EXPECT_FALSE(options.plot_warning.empty());
   EXPECT_TRUE(fs::exists(dir_ / "out2" / "report.md"));

@@ -1,5 +1,5 @@
-// Sweeps end to end with the fake trial: --jobs independence, resume after an interruption or a
-// kill -9, shard + merge, CSV export, and nothing written on bad input.
+// Sweeps end to end with the fake trial and its stop evaluation: --jobs independence, resume after
+// an interruption or a kill -9, shard + merge, CSV export, and nothing written on bad input.
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <sys/wait.h>
@@ -68,6 +68,7 @@ class SweepRun : public ::testing::Test {
     j.sweep_file = sweep_;
     j.out = dir_ / out;
     j.run.jobs = jobs;
+    j.run.stop_evaluator = fb::fake_stop_quality;
     return j;
   }
 
@@ -91,7 +92,9 @@ std::string contents(const fs::path& db_path) {
       "goal_error_mm, slip_mm, contact_breaks_f1, contact_breaks_f2, contact_breaks_f3, "
       "readjustments_f1, readjustments_f2, readjustments_f3, min_pressure_kpa_f1, "
       "min_pressure_kpa_f2, min_pressure_kpa_f3, max_pressure_kpa_f1, max_pressure_kpa_f2, "
-      "max_pressure_kpa_f3, sim_time_s, params_json, error FROM trials ORDER BY trial_index",
+      "max_pressure_kpa_f3, sim_time_s, params_json, error, stop_evaluated, stop_justified, "
+      "stop_rule, counterfactual_policy, counterfactual_outcome, counterfactual_slip_mm, "
+      "counterfactual_contact_breaks, stop_note FROM trials ORDER BY trial_index",
       "SELECT * FROM trial_params ORDER BY trial_index, key",
       "SELECT * FROM trial_series ORDER BY trial_index, sample",
       "SELECT * FROM trial_events ORDER BY trial_index, event",
@@ -135,6 +138,17 @@ TEST_F(SweepRun, OneAndTwoJobsGiveIdenticalDatabases) {
             static_cast<std::int64_t>(kTrials));
   EXPECT_EQ(count(dir_ / "two.sqlite", "SELECT max(trial_index) FROM trials"),
             static_cast<std::int64_t>(kTrials) - 1);
+  // The fake paper policy stops in some trials, and every stop was evaluated (the comparison
+  // above then covers the stop columns too); open-loop never stops.
+  EXPECT_GT(count(dir_ / "one.sqlite", "SELECT count(*) FROM trials WHERE stop_evaluated = 1"), 0);
+  EXPECT_EQ(count(dir_ / "one.sqlite",
+                  "SELECT count(*) FROM trials WHERE outcome LIKE '%_stop' AND "
+                  "(stop_evaluated IS NOT 1 OR counterfactual_wall_s IS NULL)"),
+            0);
+  EXPECT_EQ(count(dir_ / "one.sqlite",
+                  "SELECT count(*) FROM trials WHERE outcome NOT LIKE '%_stop' AND "
+                  "stop_evaluated IS NOT NULL"),
+            0);
 }
 
 TEST_F(SweepRun, ExperimentRowRecordsProvenance) {
@@ -357,7 +371,8 @@ TEST_F(SweepRun, CsvExportHasOneRowPerTrialAndParamColumns) {
   EXPECT_EQ(header.rfind("trial_index,trial_id,", 0), 0u) << header;
   for (const char* column :
        {"outcome", "peak_pressure_kpa", "param.policy", "param.object.friction",
-        "param.sensor.noise_std_kpa", "param.object.mass"}) {
+        "param.sensor.noise_std_kpa", "param.object.mass", "stop_evaluated", "stop_justified",
+        "counterfactual_outcome", "counterfactual_slip_mm", "stop_note"}) {
     EXPECT_NE(header.find(column), std::string::npos) << column;
   }
   EXPECT_EQ(header.find("params_json"), std::string::npos);

@@ -5,6 +5,7 @@
 // benchmarks of the sweep machinery, and `fingerbench sweep --fake-trials` (pipeline dry runs).
 #include <cstdint>
 
+#include "fingerbench/sim/stop_quality.hpp"
 #include "fingerbench/sim/trial.hpp"
 
 namespace fingerbench::bench {
@@ -17,5 +18,12 @@ struct FakeTrialOptions {
 };
 
 sim::TrialResult fake_trial(const sim::TrialRequest& request, const FakeTrialOptions& options = {});
+
+// A stand-in for sim::evaluate_stop on fake trials: the same rules (only stops of a policy with a
+// stop-free variant are evaluated; justified = dropped or slip above the tolerance, or a new
+// contact break when that counts), with a counterfactual outcome and slip drawn deterministically
+// from the request.
+sim::StopQuality fake_stop_quality(const sim::TrialRequest& request, const sim::TrialResult& result,
+                                   const sim::StopQualityOptions& options = {});
 
 }  // namespace fingerbench::bench

@@ -1,13 +1,16 @@
 #pragma once
 // `fingerbench report DB --out DIR`: report.md and report.html from a results database — success,
 // stop and drop rates with 95 % Wilson intervals per policy and per policy x object x friction,
-// median slip, goal error and peak pressure, mean readjustments, provenance — and the PNG plots
-// of results/report/plots.py (run with /usr/bin/python3 + matplotlib; it reads only the database).
+// median slip, goal error and peak pressure, mean readjustments, stop quality (justified and
+// unjustified stops per policy and per policy x object), provenance — the PNG plots of
+// results/report/plots.py (run with /usr/bin/python3 + matplotlib; it reads only the database)
+// and the Figure-6 plots of a few chosen trials (report_figures.hpp).
 #include <cstddef>
 #include <filesystem>
 #include <string>
 #include <vector>
 
+#include "fingerbench/bench/report_figures.hpp"
 #include "fingerbench/bench/results_store.hpp"
 #include "fingerbench/bench/stats.hpp"
 
@@ -25,10 +28,27 @@ struct GroupSummary {
   Proportion stop;     // "weak_contact_stop" or "pressure_change_stop"
   Proportion drop;     // "dropped"
   int timeouts = 0;
+  int faults = 0;  // outcome "fault": the hand reported a fault, the task ended safely
   double median_slip_mm = 0.0;
   double median_goal_error_mm = 0.0;
   double median_peak_pressure_kpa = 0.0;  // max over fingers of each trial's max pressure
   double mean_readjustments = 0.0;        // per trial, all fingers
+};
+
+// Stop quality (sim/stop_quality.hpp): of the trials that stopped, how many stops the
+// counterfactual continuation with stops disabled justified (it dropped the object or slipped
+// beyond the tolerance) and how many it did not.
+struct StopQualitySummary {
+  std::string policy;
+  std::string object;     // "" in the per-policy table
+  int stops = 0;          // trials that ended in a stop
+  int evaluated = 0;      // of those, with a counterfactual verdict
+  int not_evaluated = 0;  // evaluation tried, no verdict (no stop-free variant, diverged, error)
+  int not_asked = 0;      // stored without an evaluation (stop quality off)
+  Proportion justified;   // over `evaluated`
+  int unjustified = 0;    // evaluated - justified
+  int counterfactual_dropped = 0;
+  double median_counterfactual_slip_mm = 0.0;  // NaN when none evaluated
 };
 
 struct ExperimentSummary {
@@ -46,6 +66,11 @@ struct ReportData {
   std::vector<ExperimentSummary> experiments;
   std::vector<GroupSummary> by_policy;
   std::vector<GroupSummary> by_policy_object_friction;
+  std::vector<StopQualitySummary> stops_by_policy;         // every policy
+  std::vector<StopQualitySummary> stops_by_policy_object;  // groups with a stop
+  std::vector<std::string> stop_rules;                     // distinct justification rules
+  // Why stops were not evaluated: distinct notes with their counts, most frequent first.
+  std::vector<std::pair<std::string, int>> stop_notes;
 };
 
 struct Plot {
@@ -55,18 +80,24 @@ struct Plot {
 };
 
 ReportData compute_report(const std::filesystem::path& db);
-std::string report_markdown(const ReportData& data, const std::vector<Plot>& plots);
-std::string report_html(const ReportData& data, const std::vector<Plot>& plots);
+std::string report_markdown(const ReportData& data, const std::vector<Plot>& plots,
+                            const std::vector<Figure>& figures = {});
+std::string report_html(const ReportData& data, const std::vector<Plot>& plots,
+                        const std::vector<Figure>& figures = {});
 
 struct ReportOptions {
-  bool plots = true;
+  bool plots = true;  // false: tables only (no plots.py, no figures)
   std::filesystem::path python = "/usr/bin/python3";
   std::filesystem::path script;  // default: results/report/plots.py of the source (or data) tree
   std::string plot_warning;      // out: why plots are missing, if they are
+  FigureOptions figures;         // the Figure-6 plots of chosen trials (figures.python is ignored:
+                                 // `python` runs both scripts)
+  std::string figure_warning;    // out: figures left out, and why
 };
 
-// Writes DIR/report.md, DIR/report.html and DIR/plots/*.png (each file atomically). A failing
-// plot script is not fatal: the report says so and `options.plot_warning` holds the reason.
+// Writes DIR/report.md, DIR/report.html, DIR/plots/*.png and DIR/figures/trial-N/ (each file
+// atomically). A failing plot script or figure is not fatal: the report says so and
+// `options.plot_warning` / `options.figure_warning` hold the reason.
 ReportData write_report(const std::filesystem::path& db, const std::filesystem::path& out_dir,
                         ReportOptions& options);
 

@@ -1,11 +1,12 @@
 #pragma once
 // The results database (SQLite, schema in results/README.md): one experiments row per sweep run
-// (provenance, shard, start/end), one trials row per trial keyed by its index in the plan, every
-// override in trial_params, and optional per-trial series and events. Used from one thread: the
-// sweep's writer. WAL journal with synchronous=NORMAL: every committed transaction survives a
-// crash or kill -9 of the process.
+// (provenance, shard, start/end), one trials row per trial keyed by its index in the plan (with
+// the evaluation of its stop, if it stopped), every override in trial_params, and optional
+// per-trial series and events. Used from one thread: the sweep's writer. WAL journal with
+// synchronous=NORMAL: every committed transaction survives a crash or kill -9 of the process.
 #include <cstdint>
 #include <filesystem>
+#include <optional>
 #include <span>
 #include <string>
 #include <unordered_set>
@@ -14,11 +15,14 @@
 #include "fingerbench/bench/provenance.hpp"
 #include "fingerbench/bench/sqlite.hpp"
 #include "fingerbench/bench/sweep_plan.hpp"
+#include "fingerbench/sim/stop_quality.hpp"
 #include "fingerbench/sim/trial.hpp"
 
 namespace fingerbench::bench {
 
-inline constexpr int kSchemaVersion = 1;
+// 2: stop quality columns in trials, override order (position) in trial_params. Opening a
+// version-1 database upgrades it in place (ALTER TABLE ADD COLUMN; old rows read NULL there).
+inline constexpr int kSchemaVersion = 2;
 
 // What identifies the sweep a database belongs to; shards and resumed runs of one sweep share it.
 struct PlanIdentity {
@@ -37,10 +41,19 @@ struct ExperimentRecord {
   Provenance provenance;
 };
 
+// The evaluation of a trial's stop (sim::evaluate_stop): its counterfactual continuation.
+struct StopRecord {
+  sim::StopQuality quality;  // evaluated = false: `quality.note` (or `error`) says why
+  std::string rule;          // what made a stop justified, e.g. "dropped or slip > 2 mm"
+  std::string error;         // non-empty: the counterfactual threw this
+  double wall_s = 0.0;       // of the evaluation (its counterfactual trial)
+};
+
 struct TrialRecord {
   const PlannedTrial* planned = nullptr;
   sim::TrialResult result;
   std::string error;  // non-empty: the trial threw this; stored with outcome "error", no metrics
+  std::optional<StopRecord> stop;  // set for stops when stop quality is on
 };
 
 class ResultsStore {
@@ -77,5 +90,8 @@ class ResultsStore {
 
 // Creates the tables of schema version kSchemaVersion in an empty database.
 void create_schema(Database& db);
+// Upgrades a database of an older schema version to kSchemaVersion (nothing when current).
+// Throws on a version it does not know.
+void upgrade_schema(Database& db);
 
 }  // namespace fingerbench::bench

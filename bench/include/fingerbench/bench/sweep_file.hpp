@@ -6,6 +6,9 @@
 //   seed: 7                         # the sweep seed (random axes, derived trial seeds); 0
 //   seeds: 5                        # N seeds derived from `seed`, or a list [1, 2, 3]; 1
 //   record_series: false            # store the 30 Hz series and events of every trial
+//   stop_quality: true              # evaluate every stop by its counterfactual (default), or
+//                                   # false, or {slip_tolerance_mm: 2.0,
+//                                   #            contact_break_justifies: false}
 //   base: {object.mass: 0.3}        # --set overrides of every trial
 //   axes:
 //     - grid: {policy: [paper, pi], object.friction: [0.3, 0.6, 0.9]}

@@ -20,6 +20,14 @@ namespace fingerbench::bench {
 
 // Must be safe to call from several threads at once (sim::run_trial is).
 using TrialFunction = std::function<sim::TrialResult(const sim::TrialRequest&)>;
+// Evaluates a stop of `result` (run from `request`), as sim::evaluate_stop does; called on the
+// worker thread that ran the trial, so it must be thread-safe too.
+using StopEvaluator =
+    std::function<sim::StopQuality(const sim::TrialRequest& request, const sim::TrialResult& result,
+                                   const sim::StopQualityOptions& options)>;
+
+// "dropped or slip > 2 mm" (", or a new contact break" when that justifies too).
+std::string stop_rule(const sim::StopQualityOptions& options);
 
 struct RunOptions {
   int jobs = 1;
@@ -30,6 +38,11 @@ struct RunOptions {
   // A trial that throws: false = store it with outcome "error" and its message, and go on
   // (a configuration the planner cannot grasp is a result too); true = stop the sweep.
   bool stop_on_error = false;
+  // Evaluates each trial that ends in a stop (empty = stop quality off); sim::evaluate_stop for
+  // real trials. Its result is stored with the trial; a throwing evaluation is stored as not
+  // evaluated, with the message.
+  StopEvaluator stop_evaluator;
+  sim::StopQualityOptions stop_options;
 };
 
 struct RunStats {
@@ -40,8 +53,10 @@ struct RunStats {
   std::string first_error;         // "trial I (...): message" of the first of them
   bool interrupted = false;
   double wall_s = 0.0;
-  double db_write_s = 0.0;    // time inside ResultsStore::write_trials
-  double trial_wall_s = 0.0;  // sum of the trials' own wall times (TrialResult::wall_time_s)
+  double db_write_s = 0.0;          // time inside ResultsStore::write_trials
+  double trial_wall_s = 0.0;        // sum of the trials' own wall times (TrialResult::wall_time_s)
+  std::size_t stops_evaluated = 0;  // stops with a counterfactual verdict
+  double counterfactual_wall_s = 0.0;  // sum of the stop evaluations' wall times
 };
 
 // Runs the plan's trials of `options.shard` that `store` does not hold yet. A trial that throws
@@ -58,6 +73,9 @@ struct SweepJob {
   // Continue `out` if it exists (it must hold the same plan): skip the trials it holds, except
   // errors, which run again.
   bool resume = false;
+  // false (`--no-stop-quality`) turns stop quality off whatever the sweep file says; otherwise
+  // the file's `stop_quality` decides (and its options replace run.stop_options).
+  bool stop_quality = true;
   RunOptions run;
 };
 
@@ -68,7 +86,8 @@ struct SweepJobResult {
 };
 
 // Loads and validates the sweep (nothing is written if that fails), creates or resumes the
-// database, records an experiments row with provenance, runs the trials, closes the row.
+// database, records an experiments row with provenance, runs the trials, closes the row. Stops
+// are evaluated with job.run.stop_evaluator when the job and the sweep file both want it.
 SweepJobResult execute_sweep(const SweepJob& job, const TrialFunction& trial,
                              const RequestValidator& validate);
 

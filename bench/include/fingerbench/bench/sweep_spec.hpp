@@ -14,6 +14,8 @@
 #include <variant>
 #include <vector>
 
+#include "fingerbench/sim/stop_quality.hpp"
+
 namespace fingerbench::bench {
 
 // Where a value came from, for error messages: "sweeps/x.yaml:12:7" or "--set a.b=v".
@@ -86,6 +88,10 @@ struct SweepSpec {
   std::vector<Axis> axes;
   std::vector<std::uint64_t> seeds;  // trial seeds (< 2^63); empty = one derived from `seed`
   bool record_series = false;
+  // Evaluate every stop by its counterfactual continuation (sim::evaluate_stop): one more trial
+  // per stop. Does not change the plan (the trials and their ids), only what is stored.
+  bool stop_quality = true;
+  sim::StopQualityOptions stop_quality_options;
 };
 
 // The points of one axis, in order. `axis_index` seeds a random axis. Throws on an empty axis or

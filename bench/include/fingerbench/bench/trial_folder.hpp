@@ -1,0 +1,22 @@
+#pragma once
+// One trial as a folder, as `fingerbench run` writes it and results/plots/figure6.py reads it:
+// series.csv (the 30 Hz series with the decision events of each sample) and summary.json
+// (sim::summary_json). The report's Figure-6 plots of chosen trials use the same folders.
+#include <filesystem>
+#include <string>
+
+#include "fingerbench/sim/trial.hpp"
+
+namespace fingerbench::bench {
+
+// Header "time_s,phase,F1,F2,F3,SPREAD,p1_kpa,...,events"; `events` holds the events in
+// [t_i, t_{i+1}) as "action:reason:finger" separated by ';' (advance, accept and skip left out).
+std::string series_csv(const sim::TrialResult& result);
+
+// Writes DIR/series.csv and DIR/summary.json (each atomically), creating DIR.
+void write_trial_folder(const std::filesystem::path& dir, const sim::TrialResult& result);
+
+// results/plots/figure6.py under $FINGERBENCH_DATA_DIR if set, else under the source tree.
+std::filesystem::path default_figure6_script();
+
+}  // namespace fingerbench::bench
