@@ -7,6 +7,7 @@
 
 #include "fingerbench/core/policy_registry.hpp"
 #include "fingerbench/io/config.hpp"
+#include "fingerbench/io/thresholds_file.hpp"
 #include "fingerbench/objects/catalogue.hpp"
 
 namespace fingerbench::sim {
@@ -26,7 +27,7 @@ core::FingerThresholds read_finger(const io::ConfigMap& m) {
   return f;
 }
 
-core::Thresholds read_thresholds(const io::ConfigMap& m) {
+core::Thresholds read_scenario_thresholds(const io::ConfigMap& m) {
   core::Thresholds t;
   static constexpr std::string_view kFingers[] = {"F1", "F2", "F3"};
   for (std::size_t f = 0; f < 3; ++f) t.finger[f] = read_finger(m.mapping(kFingers[f]));
@@ -165,7 +166,23 @@ Scenario load_scenario(const std::string& name_or_path, std::span<const std::str
       root.get("policy").fail("unknown policy '" + s.policy + "' (known: " + list + ")");
     }
   }
-  s.thresholds = read_thresholds(root.mapping("thresholds"));
+  s.thresholds = read_scenario_thresholds(root.mapping("thresholds"));
+  // `none` keeps the scenario's own, so a sweep axis can compare them with learned files.
+  if (root.has("thresholds_file") && root.get("thresholds_file").as_string() != "none") {
+    // A threshold source for sweeps: a learned file replaces the scenario's own values. Relative
+    // paths are taken from the working directory, else from the source tree (thresholds/...).
+    const io::ConfigValue file = root.get("thresholds_file");
+    std::filesystem::path file_path = file.as_string();
+    if (file_path.is_relative() && !std::filesystem::exists(file_path))
+      file_path = data_root() / file_path;
+    if (!std::filesystem::is_regular_file(file_path))
+      file.fail("no thresholds file '" + file.as_string() +
+                "' (looked in the working directory "
+                "and in " +
+                data_root().string() + ")");
+    s.thresholds = io::read_thresholds_file(file_path);
+    s.thresholds_file = file_path.string();
+  }
   s.policy_params = read_policy_params(root.optional_mapping("policy_params"));
 
   if (const auto hand = root.optional_mapping("hand")) {
@@ -319,6 +336,7 @@ nlohmann::json scenario_params_json(const Scenario& s) {
   th["torque_increment_nm"] = s.thresholds.torque_increment_nm;
   th["contact_floor_kpa"] = s.thresholds.contact_floor_kpa;
   j["thresholds"] = th;
+  if (!s.thresholds_file.empty()) j["thresholds_file"] = s.thresholds_file;
   const core::PolicyParams& p = s.policy_params;
   j["policy_params"] = {{"squeeze_torque_nm", p.squeeze_torque_nm},
                         {"pi_kp_nm_per_kpa", p.pi_kp_nm_per_kpa},

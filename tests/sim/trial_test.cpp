@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 
 #include "fingerbench/io/config.hpp"
+#include "fingerbench/io/thresholds_file.hpp"
 #include "fingerbench/sim/scenario.hpp"
 #include "fingerbench/sim/trial.hpp"
 
@@ -106,6 +107,28 @@ TEST(TrialTest, PresentationsAreRotationsWithThePalmWhereTheirNamesSay) {
   EXPECT_NEAR(f3_up.col(2).dot(up), 0.0, 1e-15);
   const Eigen::Matrix3d top = fb::sim::presentation_rotation(Presentation::Top);
   EXPECT_TRUE(top.col(2).isApprox(-up));  // palm normal down
+}
+
+TEST(TrialTest, AThresholdsFileReplacesTheScenariosThresholds) {
+  const std::vector<std::string> sets = {"thresholds_file=thresholds/tin.yaml"};
+  const fb::sim::Scenario s = fb::sim::load_scenario("default", sets);
+  const fb::core::Thresholds file = fb::io::read_thresholds_file(
+      std::filesystem::path(FINGERBENCH_SOURCE_DIR) / "thresholds" / "tin.yaml");
+  for (std::size_t f = 0; f < 3; ++f) {
+    EXPECT_EQ(s.thresholds.finger[f].readjust_kpa, file.finger[f].readjust_kpa) << f;
+    EXPECT_EQ(s.thresholds.finger[f].safety_kpa, file.finger[f].safety_kpa) << f;
+    EXPECT_EQ(s.thresholds.finger[f].change_kpa, file.finger[f].change_kpa) << f;
+  }
+  EXPECT_NE(s.thresholds.finger[1].readjust_kpa,
+            fb::sim::load_scenario("default").thresholds.finger[1].readjust_kpa);
+  EXPECT_NE(fb::sim::scenario_params_json(s)["thresholds_file"].get<std::string>().find("tin.yaml"),
+            std::string::npos);
+  EXPECT_EQ(fb::sim::load_scenario("default", std::vector<std::string>{"thresholds_file=none"})
+                .thresholds.finger[1]
+                .readjust_kpa,
+            fb::sim::load_scenario("default").thresholds.finger[1].readjust_kpa);
+  EXPECT_NE(load_error({"thresholds_file=thresholds/no-such.yaml"}).find("thresholds_file"),
+            std::string::npos);
 }
 
 TEST(TrialTest, InvalidValuesNameTheirKey) {

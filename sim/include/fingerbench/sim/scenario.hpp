@@ -78,6 +78,9 @@ struct Scenario {
   std::vector<std::string> object_overrides;
   std::string policy = "paper";
   core::Thresholds thresholds;
+  // `thresholds_file:` (e.g. one written by `fingerbench learn`): its thresholds replace the
+  // scenario's `thresholds:` section. Empty when not given.
+  std::string thresholds_file;
   core::PolicyParams policy_params;
   HandSetup hand;
   GraspSetup grasp;
