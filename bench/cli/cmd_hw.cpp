@@ -178,7 +178,8 @@ int hw_run(int argc, char** argv) {
   p.option("--timeout", "S", "task timeout in seconds", std::string("600"));
   p.option("--torque", "NM", "finger torque limit at the start (N*m at the proximal joint)",
            std::to_string(hw::BarrettHandConfig{}.initial_torque_nm));
-  p.option("--torque-ceiling", "NM", "a torque request above it ends the task (fault)",
+  p.option("--torque-ceiling", "NM",
+           "the drive's ceiling: readjustments are clipped there; a request above it faults",
            std::to_string(hw::BarrettHandConfig{}.torque_ceiling_nm));
   p.option("--stiffness", "NM_PER_RAD",
            "position-loop stiffness: a torque increment d also moves the target by d/stiffness",
@@ -194,6 +195,9 @@ int hw_run(int argc, char** argv) {
   hw::BarrettHandConfig config = hand_config(args, task.tactile_rate_hz);
   config.initial_torque_nm = positive(args, "--torque");
   config.torque_ceiling_nm = positive(args, "--torque-ceiling");
+  // As in simulation: the task loop clips readjustments at the ceiling, so the hand never gets
+  // a request it must refuse (a request above it from elsewhere still faults the hand).
+  task.max_torque_nm = config.torque_ceiling_nm;
   config.position_stiffness_nm_per_rad = positive(args, "--stiffness");
   BusSetup setup(args, 0.0);
   hw::BarrettHand hand(setup.bus(), config);
