@@ -64,6 +64,21 @@ void remove_db(const fs::path& p) {
   for (const char* suffix : {"", "-wal", "-shm"}) fs::remove(p.string() + suffix);
 }
 
+// One sweep into a scratch database that is removed before and after.
+fb::SweepJobResult run_scratch_sweep(const fs::path& sweep, const std::string& db_name, int jobs,
+                                     const fb::TrialFunction& trial,
+                                     fb::StopEvaluator stop_evaluator = {}) {
+  fb::SweepJob job;
+  job.sweep_file = sweep;
+  job.out = scratch(db_name + "-" + std::to_string(jobs) + ".sqlite");
+  remove_db(job.out);
+  job.run.jobs = jobs;
+  job.run.stop_evaluator = std::move(stop_evaluator);
+  fb::SweepJobResult result = fb::execute_sweep(job, trial, {});
+  remove_db(job.out);
+  return result;
+}
+
 void BM_SweepThroughput(benchmark::State& state) {
   const int jobs = static_cast<int>(state.range(0));
   const auto sweep = write_sweep("throughput", kTrialsPerSweep / 8, 2, false);
@@ -77,18 +92,12 @@ void BM_SweepThroughput(benchmark::State& state) {
   double wall = 0.0, db = 0.0, busy = 0.0;
   std::size_t trials = 0;
   for (auto _ : state) {
-    fb::SweepJob job;
-    job.sweep_file = sweep;
-    job.out = scratch("throughput-" + std::to_string(jobs) + ".sqlite");
-    remove_db(job.out);
-    job.run.jobs = jobs;
-    const auto result = fb::execute_sweep(job, trial, {});
+    const auto result = run_scratch_sweep(sweep, "throughput", jobs, trial);
     wall += result.stats.wall_s;
     db += result.stats.db_write_s;
     trials += result.stats.ran;
     busy += result.stats.trial_wall_s;
     state.SetIterationTime(result.stats.wall_s);
-    remove_db(job.out);
   }
   state.SetItemsProcessed(static_cast<std::int64_t>(trials));
   state.counters["trials_per_s"] = static_cast<double>(trials) / wall;
@@ -118,16 +127,10 @@ void BM_SweepSleepingTrials(benchmark::State& state) {
   double wall = 0.0;
   std::size_t trials = 0;
   for (auto _ : state) {
-    fb::SweepJob job;
-    job.sweep_file = sweep;
-    job.out = scratch("sleeping-" + std::to_string(jobs) + ".sqlite");
-    remove_db(job.out);
-    job.run.jobs = jobs;
-    const auto result = fb::execute_sweep(job, trial, {});
+    const auto result = run_scratch_sweep(sweep, "sleeping", jobs, trial);
     wall += result.stats.wall_s;
     trials += result.stats.ran;
     state.SetIterationTime(result.stats.wall_s);
-    remove_db(job.out);
   }
   state.counters["trials_per_s"] = static_cast<double>(trials) / wall;
 }
@@ -160,21 +163,16 @@ void BM_SweepRealTrialsSpeedup(benchmark::State& state) {
     double this_wall = 0.0;
     for (int k = 0; k < 2; ++k) {
       const int jobs = (iteration + k) % 2 == 0 ? 1 : 2;
-      fb::SweepJob job;
-      job.sweep_file = sweep;
-      job.out = scratch("real-" + std::to_string(jobs) + ".sqlite");
-      remove_db(job.out);
-      job.run.jobs = jobs;
-      job.run.stop_evaluator = [](const auto& request, const auto& result, const auto& options) {
-        return fingerbench::sim::evaluate_stop(request, result, options);
-      };
-      const auto result = fb::execute_sweep(job, fingerbench::sim::run_trial, {});
+      const auto result = run_scratch_sweep(
+          sweep, "real", jobs, fingerbench::sim::run_trial,
+          [](const auto& request, const auto& trial_result, const auto& options) {
+            return fingerbench::sim::evaluate_stop(request, trial_result, options);
+          });
       if (result.stats.errors > 0) state.SkipWithError(result.stats.first_error.c_str());
       wall[jobs] += result.stats.wall_s;
       trials[jobs] += result.stats.ran;
       db += result.stats.db_write_s;
       this_wall += result.stats.wall_s;
-      remove_db(job.out);
     }
     all_wall += this_wall;
     state.SetIterationTime(this_wall);

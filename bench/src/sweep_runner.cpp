@@ -89,37 +89,37 @@ class WorkerPool {
         TrialRecord record{pending_[i], trial_(request), {}, std::nullopt};
         if (stop_evaluator_ && sim::is_stop(record.result.outcome))
           record.stop = evaluate(stop_evaluator_, stop_options_, request, record.result);
-        const std::lock_guard lock(handoff_.mutex);
-        handoff_.ready.push_back(std::move(record));
-        handoff_.ready_or_idle.notify_one();
+        hand_off(std::move(record));
       } catch (const std::exception& e) {
         if (!stop_on_error_) {
-          TrialRecord record{pending_[i], {}, e.what(), std::nullopt};
-          const std::lock_guard lock(handoff_.mutex);
-          handoff_.ready.push_back(std::move(record));
-          handoff_.ready_or_idle.notify_one();
+          hand_off(TrialRecord{pending_[i], {}, e.what(), std::nullopt});
           continue;
         }
-        const std::lock_guard lock(handoff_.mutex);
-        if (!handoff_.error) {
-          handoff_.error = std::current_exception();
-          handoff_.error_trial = describe(*pending_[i]);
-        }
-        stop_.store(true);
+        fail(i);
         break;
       } catch (...) {
-        const std::lock_guard lock(handoff_.mutex);
-        if (!handoff_.error) {
-          handoff_.error = std::current_exception();
-          handoff_.error_trial = describe(*pending_[i]);
-        }
-        stop_.store(true);
+        fail(i);
         break;
       }
     }
     const std::lock_guard lock(handoff_.mutex);
     --handoff_.running_workers;
     handoff_.ready_or_idle.notify_one();
+  }
+
+  void hand_off(TrialRecord&& record) {
+    const std::lock_guard lock(handoff_.mutex);
+    handoff_.ready.push_back(std::move(record));
+    handoff_.ready_or_idle.notify_one();
+  }
+  // Keeps the first failure (inside a catch block) and stops every worker.
+  void fail(std::size_t i) {
+    const std::lock_guard lock(handoff_.mutex);
+    if (!handoff_.error) {
+      handoff_.error = std::current_exception();
+      handoff_.error_trial = describe(*pending_[i]);
+    }
+    stop_.store(true);
   }
 
   const std::vector<const PlannedTrial*>& pending_;

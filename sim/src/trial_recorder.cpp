@@ -74,11 +74,10 @@ void TrialRecorder::sample() {
     s.distal_force_n[f] = c.distal_object_n[f];
     s.torque_limit_nm[f] = hand_.torque_limit(static_cast<int>(f) + 1);
   }
-  const std::vector<Eigen::Vector3d> inner = scene_.inner_mass_positions();
-  if (inner.empty()) {
+  if (scene_.object().inner_mass_count() == 0) {
     s.inner_mass_in_object_m.fill(std::numeric_limits<double>::quiet_NaN());
   } else {
-    const Eigen::Vector3d local = pose.inverse() * inner.front();
+    const Eigen::Vector3d local = pose.inverse() * scene_.object().inner_mass_position(0);
     s.inner_mass_in_object_m = {local.x(), local.y(), local.z()};
   }
   s.phase = phase_;
