@@ -148,9 +148,12 @@ INSTANTIATE_TEST_SUITE_P(
         FaultCase{"delay past the window", Link::SocketPair,
                   [](PuckEmulator& e) { e.faults().reply_delay[3] = milliseconds(30); },
                   HandFault::StalePosition, 3, 4, milliseconds(50)},
+        // 5 cycles, not 4: over the real socket pair a reply the puck sent just before the
+        // injection can still land in the cycle after it and count as alive (seen once under a
+        // loaded CI run: 5 ticks).
         FaultCase{"delay past the silence threshold", Link::SocketPair,
                   [](PuckEmulator& e) { e.faults().reply_delay[0] = milliseconds(2000); },
-                  HandFault::PuckSilent, 0, 4, milliseconds(20)},
+                  HandFault::PuckSilent, 0, 5, milliseconds(20)},
         // One corrupted frame is enough.
         FaultCase{"one corrupted position frame", Link::Loopback,
                   [](PuckEmulator& e) { e.faults().corrupt_positions[3] = 1; },
