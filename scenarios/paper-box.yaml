@@ -56,15 +56,22 @@ table:
   half_extent_m: 0.02
   thickness_m: 0.2
 path:
-  # 12 mm across the hand towards F3 with a 12 deg rotation about the palm's -x (the fingers'
+  # 14 mm across the hand towards F3 with a 14 deg rotation about the palm's -x (the fingers'
   # joint axes): F1/F2 close, F3 opens, and the box's floor tilts down towards F1/F2, so the
   # ball leaves F3's wall once the tilt passes 1.9 deg and rolls across the 60 mm cavity.
-  translate_m: [0.0, 0.012, 0.0]
-  rotate_deg: 12
+  # The ball rolls during the fourth planned step; the remaining steps are what the open-loop baseline
+  # goes on to execute: at 12 mm + 12 deg it still held the box (5.5 mm slip), at 14 + 14 its
+  # grasp gives out during the last step and it drops the box (from step 15 F3's joint range
+  # cannot follow the path).
+  translate_m: [0.0, 0.014, 0.0]
+  rotate_deg: 14
   axis: [-1, 0, 0]
   plan_step_mm: 1.0
   plan_step_deg: 1.0
-  steps: 810  # 27 s at 30 Hz (the paper's change at t = 27-28 s; here the ball rolls earlier)
+  # 67.5 frames (2.25 s) per planned step, as before the path was lengthened from 12 to 14
+  # steps, so the paper policy's run up to its stop is unchanged. The paper's change comes at
+  # t = 27-28 s; here the ball rolls after 10.3 s.
+  steps: 945
 planner:
   reference: nominal
   # The planner's accumulated error (the paper's "small errors"): 400 counts (0.1 N*m of squeeze

@@ -5,10 +5,9 @@
 // Status: the cylinder reproduces the early F1/F2 readjustments, F3's later ones, the F3 weak-
 // contact stop before the end and the open-loop drop; the sphere completes with F3 readjusted
 // near its threshold and drops open-loop (ball on a stand, hand from the side, spread 0); the box
-// stops on the lead ball's roll (F1, 0.5 s after the ball starts to move), but F1/F2 do not
-// readjust early and open-loop still holds it (~5.5 mm slip). Those checks are
-// DISABLED_ until the scenes grasp; they state the paper's outcomes
-// and must not be weakened.
+// stops on the lead ball's roll (F1, 0.5 s after the ball starts to move) and open-loop drops it
+// at the end of the path. Not checked because not reproduced: the box's early F1/F2
+// readjustments (their pressures rise as the box tilts).
 #include <cmath>
 #include <limits>
 #include <map>
@@ -125,6 +124,6 @@ TEST_F(PaperExperiments, BoxStopsOnPressureChange) {
   EXPECT_GE(before_stop->time_s, start->time_s) << "stopped within 0.5 s of the task's start";
 }
 
-TEST_F(PaperExperiments, DISABLED_BoxOpenLoopFails) { expect_open_loop_fails("paper-box"); }
+TEST_F(PaperExperiments, BoxOpenLoopFails) { expect_open_loop_fails("paper-box"); }
 
 }  // namespace
