@@ -32,9 +32,10 @@ hand:
   # readjustment threshold. 0.22 N*m left F3 at 18 kPa, which 8 increments could not lift above
   # its safety threshold (weak-contact stop at the first step).
   grasp_torque_nm: 0.25
-  # The drive's ceiling (uncertain, see paper-cylinder.yaml): F3 is readjusted for the whole path
-  # and reaches ~3.9 N*m; at 2.0 N*m it saturates and the task stops on F3 weak contact.
-  max_torque_nm: 5.0
+  # The drive's ceiling, as in paper-cylinder.yaml (which gives the measured band): F3 is
+  # readjusted for the whole path and climbs to 3.6-3.7 N*m; at 3.0 N*m it saturates early and
+  # the task stops on F3 weak contact.
+  max_torque_nm: 3.75
 grasp:
   hold_torque_nm: 0.8
   # Palm frame: 8 mm above the F1/F2 midline (towards F2), 15 mm above the palm. A ball touches
