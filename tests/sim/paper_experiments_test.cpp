@@ -88,8 +88,8 @@ TEST_F(PaperExperiments, SphereCompletesWithF3Readjustments) {
 
 TEST_F(PaperExperiments, SphereOpenLoopFails) { expect_open_loop_fails("paper-sphere"); }
 
-// The stop must be the ball's roll, not a jump before it: the ball (object frame) moves > 5 mm
-// over the trial but had moved < 2 mm half a second before the stop.
+// The stop must be the ball's roll, not a jump before or long after it: the ball (object frame)
+// has moved >= 2 mm at the stop, had moved < 2 mm half a second before it, and > 5 mm by the end.
 TEST_F(PaperExperiments, BoxStopsOnPressureChange) {
   fb::sim::TrialRequest request;
   request.scenario = "paper-box";
@@ -104,12 +104,15 @@ TEST_F(PaperExperiments, BoxStopsOnPressureChange) {
   ASSERT_TRUE(std::isfinite(stop_s));
   const fb::sim::SeriesSample* start = nullptr;
   const fb::sim::SeriesSample* before_stop = nullptr;
+  const fb::sim::SeriesSample* at_stop = nullptr;
   for (const fb::sim::SeriesSample& s : r.series) {
     if (start == nullptr && s.phase == "task") start = &s;
     if (s.time_s <= stop_s - 0.5) before_stop = &s;
+    if (s.time_s <= stop_s) at_stop = &s;
   }
   ASSERT_NE(start, nullptr);
   ASSERT_NE(before_stop, nullptr);
+  ASSERT_NE(at_stop, nullptr);
   ASSERT_FALSE(r.series.empty());
   const auto moved_mm = [&](const fb::sim::SeriesSample& s) {
     double d2 = 0.0;
@@ -121,6 +124,8 @@ TEST_F(PaperExperiments, BoxStopsOnPressureChange) {
   };
   EXPECT_GT(moved_mm(r.series.back()), 5.0) << "the ball never rolled";
   EXPECT_LT(moved_mm(*before_stop), 2.0) << "the ball rolled long before the stop at " << stop_s;
+  EXPECT_GE(moved_mm(*at_stop), 2.0)
+      << "the task stopped at " << stop_s << " before the ball moved";
   EXPECT_GE(before_stop->time_s, start->time_s) << "stopped within 0.5 s of the task's start";
 }
 
