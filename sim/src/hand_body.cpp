@@ -140,13 +140,15 @@ void validate(const HandConfig& c) {
                       {"drive.default_torque_limit_nm", c.drive.default_torque_limit_nm},
                       {"drive.breakaway_hold_s", c.drive.breakaway_hold_s},
                       {"drive.distal_torque_ratio", c.drive.distal_torque_ratio},
-                      {"drive.link_friction", c.drive.link_friction}}) {
+                      {"drive.link_friction", c.drive.link_friction},
+                      {"drive.torque_units_per_nm", c.drive.torque_units_per_nm}}) {
     if (!std::isfinite(v)) invalid(f, v, "must be a finite number");
   }
   non_negative("drive.default_torque_limit_nm", c.drive.default_torque_limit_nm);
   non_negative("drive.breakaway_hold_s", c.drive.breakaway_hold_s);
   non_negative("drive.distal_torque_ratio", c.drive.distal_torque_ratio);
   non_negative("drive.link_friction", c.drive.link_friction);
+  non_negative("drive.torque_units_per_nm", c.drive.torque_units_per_nm);
   if (c.drive.default_torque_limit_nm > c.drive.max_torque_limit_nm) {
     invalid("drive.default_torque_limit_nm", c.drive.default_torque_limit_nm,
             "exceeds drive.max_torque_limit_nm");
@@ -163,7 +165,10 @@ void validate(const HandConfig& c) {
 
 HandBody::HandBody(World& world, const HandConfig& config) : world_(world), config_(config) {
   validate(config_);
-  for (FingerState& f : fingers_) f.torque_limit_nm = config_.drive.default_torque_limit_nm;
+  for (FingerState& f : fingers_) {
+    f.torque_limit_nm = config_.drive.default_torque_limit_nm;
+    f.applied_torque_limit_nm = in_puck_units(f.torque_limit_nm);
+  }
   build(world);
 }
 
@@ -353,6 +358,7 @@ bool HandBody::set_torque_limit(int finger, double torque_nm) {
                                 " N*m must be a finite number >= 0");
   }
   f.torque_limit_nm = std::min(torque_nm, config_.drive.max_torque_limit_nm);
+  f.applied_torque_limit_nm = in_puck_units(f.torque_limit_nm);
   // A limit raised exactly to the ceiling by increments may land an ulp above it.
   constexpr double kRoundingNm = 1e-9;
   return torque_nm <= config_.drive.max_torque_limit_nm + kRoundingNm;
@@ -360,6 +366,18 @@ bool HandBody::set_torque_limit(int finger, double torque_nm) {
 
 double HandBody::torque_limit(int finger) const {
   return fingers_.at(index(finger)).torque_limit_nm;
+}
+
+double HandBody::applied_torque_limit(int finger) const {
+  return fingers_.at(index(finger)).applied_torque_limit_nm;
+}
+
+double HandBody::in_puck_units(double torque_nm) const {
+  const double units_per_nm = config_.drive.torque_units_per_nm;
+  if (units_per_nm == 0.0) return torque_nm;
+  // Divided, not multiplied by a step: units / units_per_nm is the correctly rounded quotient,
+  // the same double the hw side's MT * 125 / IPNM gives for the same MT.
+  return std::round(torque_nm * units_per_nm) / units_per_nm;
 }
 
 void HandBody::command_counts(const core::MotorCounts& target) { target_counts_ = target; }
@@ -424,7 +442,7 @@ void HandBody::drive_finger(int finger, double dt_s) {
 
   if (!f.broken_away) {
     servo(proximal_motor_[k], q2_target - q2, d.speed_gain_per_s, d.max_speed_rad_s,
-          d.stiffness_nm_per_rad, f.torque_limit_nm, dt_s);
+          d.stiffness_nm_per_rad, f.applied_torque_limit_nm, dt_s);
     distal_motor_[k]->setVelocityTarget(0.0, 1.0);
     distal_motor_[k]->setMaxAppliedImpulse(0.0);
     coupling_[k]->setMaxAppliedImpulse(d.coupling_max_torque_nm * dt_s);
@@ -433,11 +451,11 @@ void HandBody::drive_finger(int finger, double dt_s) {
   // Broken away: the slipping clutch presses the proximal with the breakaway torque; the motor
   // runs on and drives the distal (absolute angle = counts / 93.75:1).
   servo(proximal_motor_[k], q2_target - q2, d.speed_gain_per_s, d.max_speed_rad_s,
-        d.stiffness_nm_per_rad, std::min(f.torque_limit_nm, d.breakaway_torque_nm), dt_s);
+        d.stiffness_nm_per_rad, std::min(f.applied_torque_limit_nm, d.breakaway_torque_nm), dt_s);
   const double q3_target =
       std::clamp(counts / kCountsPerRadDistalAbs - q2, 0.0, kin::kDistalMaxRad);
   const double distal_torque =
-      d.distal_torque_ratio * std::max(0.0, f.torque_limit_nm - d.breakaway_torque_nm);
+      d.distal_torque_ratio * std::max(0.0, f.applied_torque_limit_nm - d.breakaway_torque_nm);
   servo(distal_motor_[k], q3_target - q3, d.speed_gain_per_s, d.max_speed_rad_s,
         d.stiffness_nm_per_rad * d.distal_torque_ratio, distal_torque, dt_s);
   coupling_[k]->setMaxAppliedImpulse(0.0);

@@ -201,6 +201,8 @@ Scenario load_scenario(const std::string& name_or_path, std::span<const std::str
     s.hand.max_torque_nm = hand->positive("max_torque_nm", s.hand.max_torque_nm);
     s.hand.stiffness_nm_per_rad =
         hand->positive("stiffness_nm_per_rad", s.hand.stiffness_nm_per_rad);
+    s.hand.torque_units_per_nm =
+        hand->non_negative("torque_units_per_nm", s.hand.torque_units_per_nm);
     if (s.hand.grasp_torque_nm > s.hand.max_torque_nm)
       hand->get("grasp_torque_nm").fail("exceeds hand.max_torque_nm");
   }
@@ -351,7 +353,8 @@ nlohmann::json scenario_params_json(const Scenario& s) {
                {"grasp_torque_nm", s.hand.grasp_torque_nm},
                {"breakaway_torque_nm", s.hand.breakaway_torque_nm},
                {"max_torque_nm", s.hand.max_torque_nm},
-               {"stiffness_nm_per_rad", s.hand.stiffness_nm_per_rad}};
+               {"stiffness_nm_per_rad", s.hand.stiffness_nm_per_rad},
+               {"torque_units_per_nm", s.hand.torque_units_per_nm}};
   if (s.hand.spread_rad) j["hand"]["spread_rad"] = *s.hand.spread_rad;
   j["grasp"] = {{"close_time_s", s.grasp.close_time_s},
                 {"settle_time_s", s.grasp.settle_time_s},

@@ -177,6 +177,7 @@ TrialResult run_trial(const TrialRequest& request) {
   hand_config.drive.breakaway_torque_nm = s.hand.breakaway_torque_nm;
   hand_config.drive.max_torque_limit_nm = s.hand.max_torque_nm;
   hand_config.drive.stiffness_nm_per_rad = s.hand.stiffness_nm_per_rad;
+  hand_config.drive.torque_units_per_nm = s.hand.torque_units_per_nm;
   hand_config.mount = Eigen::Isometry3d::Identity();
   hand_config.mount.linear() = presentation_rotation(s.hand.presentation);
   hand_config.mount.translation() = Eigen::Vector3d(0.0, 0.0, 0.25);

@@ -128,6 +128,11 @@ void expect_same_ending(const HwTrial& hw, const SimTrial& ref) {
       << core::to_string(hw.task.fault.fault) << " vs " << core::to_string(ref.task.fault.fault);
   EXPECT_EQ(hw.task.waypoints_done, ref.task.waypoints_done);
   EXPECT_EQ(hw.task.readjustments, ref.task.readjustments);
+  // The same physics to the last bit: the pucks got the torque limits (in MT units, which the
+  // simulated drive applies too) and the targets the simulator's hand applies, so the object
+  // ends where the simulator's trial left it.
+  EXPECT_EQ(hw.trial.metrics.slip_mm, ref.trial.metrics.slip_mm);
+  EXPECT_EQ(hw.trial.metrics.goal_error_mm, ref.trial.metrics.goal_error_mm);
   // The task really ran on the bus: one read per tick, the initial one and that of a tick that
   // ended the task before acting; every pad complete, nothing late or undecodable.
   EXPECT_GE(hw.counters.cycles, hw.task.ticks + 1);

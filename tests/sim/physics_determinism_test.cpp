@@ -60,8 +60,21 @@ TEST(PhysicsDeterminism, SameScenarioTwiceGivesBitIdenticalPoses) {
 }
 
 TEST(PhysicsDeterminism, ADifferentInputGivesADifferentHash) {
-  // Guards the hash itself: a 1 uN*m change of the squeeze must show.
-  EXPECT_NE(run_box_scene(0.0), run_box_scene(1e-6));
+  // Guards the hash itself: one puck torque unit (1/160 N*m) more squeeze must show.
+  EXPECT_NE(run_box_scene(0.0), run_box_scene(1.0 / 160.0));
+}
+
+TEST(PhysicsDeterminism, TorqueLimitsTakeEffectInPuckUnits) {
+  // 0.6 N*m is 96 MT units; 0.602 rounds to the same unit, so the drive does exactly the same
+  // (as a real puck, which only takes whole MT units), while 0.604 rounds to 97.
+  EXPECT_EQ(run_box_scene(0.0), run_box_scene(0.002));
+  EXPECT_NE(run_box_scene(0.0), run_box_scene(0.004));
+  Scene scene(scenes::side_grasp_scene(
+      scenes::box_with_ball(Eigen::Vector3d(0.08, 0.08, 0.1), 0.006, 0.15, 0.015, 0.16, 0.6), 0.05,
+      0.04));
+  scene.hand().set_torque_limit(1, 1.02);         // 163.2 units
+  EXPECT_EQ(scene.hand().torque_limit(1), 1.02);  // what was asked for, as the host keeps it
+  EXPECT_EQ(scene.hand().applied_torque_limit(1), 163.0 / 160.0);
 }
 
 }  // namespace

@@ -69,9 +69,11 @@ class HandBody {
   const core::MotorCounts& commanded_counts() const { return target_counts_; }
   // Torque limit at finger f's (1..3) proximal joint, N*m. Throws std::invalid_argument for a bad
   // finger or a NaN/negative value; values above drive.max_torque_limit_nm are clamped (returns
-  // false then).
+  // false then). The drive applies it in drive.torque_units_per_nm steps (applied_torque_limit);
+  // torque_limit() returns the value asked for.
   bool set_torque_limit(int finger, double torque_nm);
   double torque_limit(int finger) const;
+  double applied_torque_limit(int finger) const;
   // Wrist: move the palm by delta (world frame, m) at up to speed_mps along a straight line with
   // the configured acceleration. A new command replaces the remaining motion.
   void move_wrist_by(const Eigen::Vector3d& delta_m, double speed_mps);
@@ -110,8 +112,10 @@ class HandBody {
   struct FingerState {
     bool broken_away = false;
     double over_breakaway_s = 0.0;
-    double torque_limit_nm = 0.0;
+    double torque_limit_nm = 0.0;          // as asked for (clamped to the ceiling)
+    double applied_torque_limit_nm = 0.0;  // in the puck's units
   };
+  double in_puck_units(double torque_nm) const;
   struct WristProfile {
     Eigen::Vector3d position_m = Eigen::Vector3d::Zero();  // commanded, offset from mount
     Eigen::Vector3d goal_m = Eigen::Vector3d::Zero();

@@ -27,6 +27,13 @@ struct HandMassConfig {
 struct FingerDriveConfig {
   double default_torque_limit_nm = 0.5;  // at the proximal joint (estimate, notes use 0.4-1.2)
   double max_torque_limit_nm = 5.0;      // ceiling of set_torque_limit (estimate)
+  // The puck takes its torque limit (MT) as an integer: libbarrett sends N*m * IPNM / 125 at a
+  // finger's proximal joint, IPNM = 20000 on hand pucks (reference 1.4), so 160 units per N*m
+  // (6.25 mN*m steps). The drive applies the limit rounded to these units, as a real puck does,
+  // while torque_limit() keeps the value asked for (as the host does), so increments accumulate
+  // on both sides alike. 0 = continuous. The IPNM of a given hand is read at start-up (hw);
+  // 20000 is the documented default, not measured on a real hand.
+  double torque_units_per_nm = 160.0;
   // Position-loop stiffness of the puck PID mapped to the proximal joint (estimate): 0.5 N*m at
   // 25 mrad (1.4 deg, ~2000 counts) of error. Below saturation the squeeze is stiffness * error,
   // so contact force decays smoothly as a planner's targets drift out of the object.

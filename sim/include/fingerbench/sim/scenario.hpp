@@ -41,6 +41,7 @@ struct HandSetup {
   double breakaway_torque_nm = 1.5;    // TorqueSwitch threshold at the proximal joint
   double max_torque_nm = 2.5;          // ceiling of any torque limit (the puck's MT saturation)
   double stiffness_nm_per_rad = 20.0;  // puck position-loop stiffness at the proximal joint
+  double torque_units_per_nm = 160.0;  // the puck's MT units per N*m (IPNM/125); 0 = continuous
 };
 
 struct GraspSetup {
