@@ -348,6 +348,30 @@ ResultsStore ResultsStore::open(const std::filesystem::path& path, const PlanIde
   return store;
 }
 
+std::vector<std::string> ResultsStore::provenance_differences(const Provenance& now) const {
+  const std::pair<const char*, const std::string*> fields[] = {
+      {"git_revision", &now.git_revision},
+      {"cpu_model", &now.cpu_model},
+      {"compiler", &now.compiler},
+      {"bullet_version", &now.bullet_version},
+      {"fingerbench_version", &now.fingerbench_version}};
+  std::vector<std::string> lines;
+  for (const auto& [column, current] : fields) {
+    // The column names come from the list above, never from input.
+    Statement q(db_, std::string("SELECT DISTINCT e.") + column +
+                         " FROM experiments e WHERE EXISTS (SELECT 1 FROM trials t WHERE "
+                         "t.experiment_id = e.id) ORDER BY e.id");
+    while (q.step()) {
+      const std::string stored = q.text(0);
+      if (stored == *current) continue;
+      std::string name = column;
+      std::replace(name.begin(), name.end(), '_', ' ');
+      lines.push_back(name + " " + stored + " (this run: " + *current + ")");
+    }
+  }
+  return lines;
+}
+
 PlanIdentity ResultsStore::identity() const {
   PlanIdentity id;
   id.name = meta_value(db_, "name");

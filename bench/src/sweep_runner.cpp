@@ -238,12 +238,18 @@ SweepJobResult execute_sweep(const SweepJob& job, const TrialFunction& trial,
   record.shard = job.run.shard;
   record.jobs = job.run.jobs;
   record.provenance = collect_provenance();
+  SweepJobResult result;
+  if (resuming) result.provenance_differences = store.provenance_differences(record.provenance);
+  if (job.run.progress != nullptr) {
+    for (const std::string& d : result.provenance_differences)
+      *job.run.progress << "sweep: warning: resuming trials made with another " << d
+                        << "; results are bit-identical only on one code revision and CPU kind\n";
+  }
   const auto experiment = store.begin_experiment(record);
 
   RunOptions run = job.run;
   if (!job.stop_quality || !loaded.spec.stop_quality) run.stop_evaluator = {};
   run.stop_options = loaded.spec.stop_quality_options;
-  SweepJobResult result;
   result.plan_trials = loaded.plan.trials.size();
   try {
     result.stats = run_trials(loaded.plan, trial, store, experiment, run);

@@ -167,6 +167,28 @@ TEST_F(SweepRun, ExperimentRowRecordsProvenance) {
   EXPECT_FALSE(q.text(6).empty());
 }
 
+TEST_F(SweepRun, ResumeSaysWhenTheStoredTrialsCameFromOtherCodeOrAnotherCpu) {
+  run(job("r.sqlite"));
+  auto again = job("r.sqlite");
+  again.resume = true;
+  EXPECT_TRUE(run(again).provenance_differences.empty());  // same code, same machine
+  {
+    fb::Database db(dir_ / "r.sqlite", fb::Database::Mode::ReadWrite);
+    db.exec("UPDATE experiments SET git_revision = 'abc123', cpu_model = 'Other CPU' WHERE id = 1");
+  }
+  std::ostringstream progress;
+  again.run.progress = &progress;
+  const auto resumed = run(again);
+  ASSERT_EQ(resumed.provenance_differences.size(), 2u);
+  EXPECT_EQ(resumed.provenance_differences[0].rfind("git revision abc123 (this run: ", 0), 0u)
+      << resumed.provenance_differences[0];
+  EXPECT_EQ(resumed.provenance_differences[1].rfind("cpu model Other CPU (this run: ", 0), 0u)
+      << resumed.provenance_differences[1];
+  EXPECT_NE(progress.str().find("sweep: warning: resuming trials made with another git revision"),
+            std::string::npos)
+      << progress.str();
+}
+
 TEST_F(SweepRun, ResumeAfterInterruptionRunsOnlyTheMissingTrials) {
   run(job("full.sqlite", 2));
   // Interrupted: the cancel flag rises after 7 trials have run.

@@ -78,6 +78,12 @@ class ResultsStore {
   // Ids of the trials already stored (what --resume skips).
   std::unordered_set<std::string> stored_trial_ids() const;
   std::int64_t trial_count() const;
+  // How the code and machine of the stored trials differ from `now`: one line per differing
+  // git revision, CPU model, compiler, Bullet or fingerbench version among the experiments that
+  // stored trials, e.g. "git revision 1c5f... (this run: 2ab0...)". Results are bit-identical
+  // only on one code revision and one kind of CPU (README "Determinism"), so a resumed sweep
+  // that mixes them should say so.
+  std::vector<std::string> provenance_differences(const Provenance& now) const;
   // Writes the trials in one transaction.
   void write_trials(std::int64_t experiment_id, std::span<const TrialRecord> trials);
 

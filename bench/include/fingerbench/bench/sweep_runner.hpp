@@ -83,6 +83,9 @@ struct SweepJobResult {
   RunStats stats;
   std::string status;  // "completed" or "interrupted"
   std::size_t plan_trials = 0;
+  // On --resume: how the stored trials' code and machine differ from this run's
+  // (ResultsStore::provenance_differences); empty otherwise.
+  std::vector<std::string> provenance_differences;
 };
 
 // Loads and validates the sweep (nothing is written if that fails), creates or resumes the
