@@ -23,6 +23,8 @@ thresholds:
   # ~1 s before the ball moves); while the ball rolls F1 jumps by 12-49 kPa and F2 by 23-60 kPa.
   # F1's 9 kPa detects the roll; F2's 25 stays above the turn; F3's 4 is above its 2.1 kPa but
   # close (at bias -550 it stopped before the roll: run k55).
+  # A narrow setting: with the ball's rolling friction at 0.001-0.003, its start 5-15 mm along
+  # the box, or glibc's SSE2 libm, an F1/F2 load shift before the roll exceeds F1's 9 kPa first.
   F1: {readjust_kpa: 20, safety_kpa: 5, change_kpa: 9}
   F2: {readjust_kpa: 20, safety_kpa: 5, change_kpa: 25}
   F3: {readjust_kpa: 30, safety_kpa: 20, change_kpa: 4}
