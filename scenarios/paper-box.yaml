@@ -61,10 +61,10 @@ path:
   # 14 mm across the hand towards F3 with a 14 deg rotation about the palm's -x (the fingers'
   # joint axes): F1/F2 close, F3 opens, and the box's floor tilts down towards F1/F2, so the
   # ball leaves F3's wall once the tilt passes 1.9 deg and rolls across the 60 mm cavity.
-  # The ball rolls during the fourth planned step; the remaining steps are what the open-loop baseline
-  # goes on to execute: at 12 mm + 12 deg it still held the box (5.5 mm slip), at 14 + 14 its
-  # grasp gives out during the last step and it drops the box (from step 15 F3's joint range
-  # cannot follow the path).
+  # The ball rolls during the fourth planned step; the remaining steps are what the open-loop
+  # baseline goes on to execute: at 12 mm + 12 deg it still held the box (5.5 mm slip), at
+  # 14 + 14 its grasp gives out during the last step and it drops the box (from step 15 F3's
+  # joint range cannot follow the path).
   translate_m: [0.0, 0.014, 0.0]
   rotate_deg: 14
   axis: [-1, 0, 0]
