@@ -19,10 +19,10 @@ thresholds:
   # Readjustment and safety: the paper's. Change thresholds (not in the paper), from open-loop
   # runs of this trajectory at planner biases 0 to -700 counts per step (no readjustments, so
   # the paper policy sees the same frames up to its stop): before the roll the frame-to-frame
-  # jumps stay within 5.6 / 21 / 2.1 kPa (F1/F2/F3; F2's 20 kPa is the box starting to turn in the grasp,
-  # ~1 s before the ball moves); while the ball rolls F1 jumps by 12-49 kPa and F2 by 23-60 kPa.
-  # F1's 9 kPa detects the roll; F2's 25 stays above the turn; F3's 4 is above its 2.1 kPa but
-  # close (at bias -550 it stopped before the roll).
+  # jumps stay within 5.6 / 21 / 2.1 kPa (F1/F2/F3; F2's 21 kPa is the box starting to turn in
+  # the grasp, ~1 s before the ball moves); while the ball rolls F1 jumps by 12-49 kPa and F2 by
+  # 23-60 kPa. F1's 9 kPa detects the roll; F2's 25 stays above the turn; F3's 4 is above its
+  # 2.1 kPa but close (at bias -550 it stopped before the roll).
   # A narrow setting: with the ball's rolling friction at 0.001-0.003, its start 5-15 mm along
   # the box, or glibc's SSE2 libm, an F1/F2 load shift before the roll exceeds F1's 9 kPa first.
   F1: {readjust_kpa: 20, safety_kpa: 5, change_kpa: 9}
