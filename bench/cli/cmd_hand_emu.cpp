@@ -11,7 +11,6 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -122,14 +121,7 @@ void write_task_files(const std::filesystem::path& dir, const sim::TaskPhase& ph
                 (dir / "trajectory.csv").c_str(), (dir / "thresholds.yaml").c_str(), policy.c_str(),
                 phase.hand.torque_limit(1), drive.max_torque_limit_nm, drive.stiffness_nm_per_rad,
                 phase.config.timeout_s);
-  const std::filesystem::path path = dir / "host-options";
-  const std::filesystem::path tmp = dir / "host-options.tmp";
-  {
-    std::ofstream out(tmp, std::ios::trunc);
-    out << text;
-    if (!out) throw io::FileError(tmp.string() + ": write failed");
-  }
-  std::filesystem::rename(tmp, path);
+  io::write_text_file_atomically(dir / "host-options", text);
 }
 
 // Serves the bus from the grasped, lifted scene until Ctrl-C (or the interface goes away).

@@ -51,7 +51,6 @@ int run_run(int argc, char** argv) {
 
   const sim::TrialResult result = sim::run_trial(request);
   const std::filesystem::path out = args.get("--out");
-  std::filesystem::create_directories(out);
   bench::write_trial_folder(out, result);
   std::cout << result.scenario << ": " << sim::to_string(result.outcome);
   if (result.stop_finger != 0) std::cout << " (F" << result.stop_finger << ")";

@@ -120,11 +120,7 @@ int run_sweep(int argc, char** argv) {
   job.run.stop_on_error = args.flag("--stop-on-error");
   job.stop_quality = !args.flag("--no-stop-quality");
   job.run.stop_evaluator = fake ? bench::StopEvaluator{bench::fake_stop_quality}
-                                : bench::StopEvaluator{[](const sim::TrialRequest& request,
-                                                          const sim::TrialResult& result,
-                                                          const sim::StopQualityOptions& options) {
-                                    return sim::evaluate_stop(request, result, options);
-                                  }};
+                                : bench::StopEvaluator{sim::evaluate_stop};
   if (args.flag("--dry-run")) {
     print_plan(bench::load_sweep(job.sweep_file, job.sets, validate), job.run.shard);
     return 0;

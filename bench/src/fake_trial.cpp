@@ -99,15 +99,9 @@ sim::TrialResult fake_trial(const sim::TrialRequest& request, const FakeTrialOpt
 sim::StopQuality fake_stop_quality(const sim::TrialRequest& request, const sim::TrialResult& result,
                                    const sim::StopQualityOptions& options) {
   sim::StopQuality q;
-  if (!sim::is_stop(result.outcome)) {
-    q.note = std::string("not a stop (") + sim::to_string(result.outcome) + ")";
-    return q;
-  }
+  q.note = sim::why_not_evaluable(result);
+  if (!q.note.empty()) return q;
   const auto variant = sim::stop_free_variant(result.policy);
-  if (!variant) {
-    q.note = "policy '" + result.policy + "' has no stop-free variant with an identical prefix";
-    return q;
-  }
   std::uint64_t state = fnv1a64("counterfactual " + trial_id(request));
   q.evaluated = true;
   q.counterfactual_policy = *variant;
@@ -116,12 +110,7 @@ sim::StopQuality fake_stop_quality(const sim::TrialRequest& request, const sim::
   q.counterfactual_slip_mm = result.metrics.slip_mm + 3.0 * unit(state);
   q.counterfactual_contact_breaks = result.metrics.contact_breaks;
   if (unit(state) < 0.2) ++q.counterfactual_contact_breaks[0];
-  q.justified = q.counterfactual_outcome == sim::TrialOutcome::Dropped ||
-                q.counterfactual_slip_mm > options.slip_tolerance_mm;
-  if (options.contact_break_justifies) {
-    for (std::size_t f = 0; f < core::kFingerCount; ++f)
-      if (q.counterfactual_contact_breaks[f] > result.metrics.contact_breaks[f]) q.justified = true;
-  }
+  q.justified = sim::counterfactual_justifies(q, result, options);
   return q;
 }
 

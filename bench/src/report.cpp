@@ -35,7 +35,7 @@ struct Accumulator {
     ++trials;
     if (outcome == "completed") {
       ++success;
-    } else if (outcome == "weak_contact_stop" || outcome == "pressure_change_stop") {
+    } else if (is_stop_outcome(outcome)) {
       ++stop;
     } else if (outcome == "dropped") {
       ++drop;

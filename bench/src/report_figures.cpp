@@ -18,10 +18,6 @@
 namespace fingerbench::bench {
 namespace {
 
-bool is_stop_outcome(const std::string& outcome) {
-  return outcome == "weak_contact_stop" || outcome == "pressure_change_stop";
-}
-
 std::size_t depth(const std::string& key) {
   return static_cast<std::size_t>(std::count(key.begin(), key.end(), '.'));
 }
@@ -107,6 +103,11 @@ void run_in_parallel(std::vector<Rerun>& reruns,
 }
 
 }  // namespace
+
+bool is_stop_outcome(std::string_view outcome) {
+  return outcome == sim::to_string(sim::TrialOutcome::WeakContactStop) ||
+         outcome == sim::to_string(sim::TrialOutcome::PressureChangeStop);
+}
 
 std::vector<FigureChoice> choose_figure_trials(const Database& db, std::size_t max) {
   std::vector<std::string> policies;  // first appearance

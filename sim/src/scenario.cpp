@@ -177,9 +177,7 @@ Scenario load_scenario(const std::string& name_or_path, std::span<const std::str
       file_path = data_root() / file_path;
     if (!std::filesystem::is_regular_file(file_path))
       file.fail("no thresholds file '" + file.as_string() +
-                "' (looked in the working directory "
-                "and in " +
-                data_root().string() + ")");
+                "' (looked in the working directory and in " + data_root().string() + ")");
     s.thresholds = io::read_thresholds_file(file_path);
     s.thresholds_file = file_path.string();
   }

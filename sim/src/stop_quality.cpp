@@ -39,18 +39,31 @@ std::size_t common_event_prefix(std::span<const core::Event> a, std::span<const 
   return i;
 }
 
+std::string why_not_evaluable(const TrialResult& result) {
+  if (!is_stop(result.outcome))
+    return std::string("not a stop (") + to_string(result.outcome) + ")";
+  if (!stop_free_variant(result.policy))
+    return "policy '" + result.policy + "' has no stop-free variant with an identical prefix";
+  return {};
+}
+
+bool counterfactual_justifies(const StopQuality& q, const TrialResult& original,
+                              const StopQualityOptions& options) {
+  if (q.counterfactual_outcome == TrialOutcome::Dropped ||
+      q.counterfactual_slip_mm > options.slip_tolerance_mm)
+    return true;
+  if (!options.contact_break_justifies) return false;
+  for (std::size_t f = 0; f < core::kFingerCount; ++f)
+    if (q.counterfactual_contact_breaks[f] > original.metrics.contact_breaks[f]) return true;
+  return false;
+}
+
 StopQuality evaluate_stop(const TrialRequest& request, const TrialResult& result,
                           const StopQualityOptions& options) {
   StopQuality q;
-  if (!is_stop(result.outcome)) {
-    q.note = std::string("not a stop (") + to_string(result.outcome) + ")";
-    return q;
-  }
+  q.note = why_not_evaluable(result);
+  if (!q.note.empty()) return q;
   const std::optional<std::string> variant = stop_free_variant(result.policy);
-  if (!variant) {
-    q.note = "policy '" + result.policy + "' has no stop-free variant with an identical prefix";
-    return q;
-  }
   const std::optional<std::size_t> stop = stop_event_index(result.events);
   if (!stop) {
     q.note = "the trial stopped but recorded no Stop event";
@@ -75,11 +88,7 @@ StopQuality evaluate_stop(const TrialRequest& request, const TrialResult& result
   q.counterfactual_outcome = c.outcome;
   q.counterfactual_slip_mm = c.metrics.slip_mm;
   q.counterfactual_contact_breaks = c.metrics.contact_breaks;
-  q.justified = c.outcome == TrialOutcome::Dropped || c.metrics.slip_mm > options.slip_tolerance_mm;
-  if (options.contact_break_justifies) {
-    for (std::size_t f = 0; f < core::kFingerCount; ++f)
-      if (c.metrics.contact_breaks[f] > result.metrics.contact_breaks[f]) q.justified = true;
-  }
+  q.justified = counterfactual_justifies(q, result, options);
   return q;
 }
 

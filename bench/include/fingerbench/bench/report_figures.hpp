@@ -12,12 +12,16 @@
 #include <functional>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "fingerbench/bench/sqlite.hpp"
 #include "fingerbench/sim/trial.hpp"
 
 namespace fingerbench::bench {
+
+// An outcome as the database stores it (sim::to_string) that is a policy's stop.
+bool is_stop_outcome(std::string_view outcome);
 
 struct FigureChoice {
   std::int64_t trial_index = 0;

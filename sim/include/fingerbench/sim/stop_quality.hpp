@@ -49,6 +49,14 @@ std::optional<std::string> stop_free_variant(std::string_view policy);
 std::size_t common_event_prefix(std::span<const core::Event> a, std::span<const core::Event> b);
 bool same_event(const core::Event& a, const core::Event& b);
 
+// Why `result` cannot be evaluated before any counterfactual runs (not a stop, or the policy has
+// no stop-free variant); empty when it can.
+std::string why_not_evaluable(const TrialResult& result);
+// The verdict of a counterfactual whose outcome, slip and contact breaks are in `q`: dropped,
+// slipped beyond the tolerance, or (when asked) broke a contact that `original` kept.
+bool counterfactual_justifies(const StopQuality& q, const TrialResult& original,
+                              const StopQualityOptions& options);
+
 // `result` must be run_trial(request)'s result. Runs one counterfactual trial when the result is
 // a stop of a policy with a stop-free variant; otherwise returns evaluated = false at no cost.
 StopQuality evaluate_stop(const TrialRequest& request, const TrialResult& result,
