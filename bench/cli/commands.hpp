@@ -18,7 +18,8 @@ int run_merge(int argc, char** argv);   // cmd_results.cpp
 int run_export(int argc, char** argv);  // cmd_results.cpp
 int run_report(int argc, char** argv);  // cmd_results.cpp
 int run_loop_timing(int argc, char** argv);
-int run_learn(int argc, char** argv);  // cmd_learn.cpp
+int run_learn(int argc, char** argv);     // cmd_learn.cpp
 int run_hand_emu(int argc, char** argv);  // cmd_hand_emu.cpp
+int run_validate(int argc, char** argv);  // cmd_validate.cpp
 
 }  // namespace fingerbench::cli

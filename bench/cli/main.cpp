@@ -34,6 +34,8 @@ constexpr Subcommand kSubcommands[] = {
      run_loop_timing},
     {"hand-emu", "emulate the BH8-280's pucks on SocketCAN, driven by the simulated hand",
      run_hand_emu},
+    {"validate", "measure the simulator against physics and the paper (the fidelity suite)",
+     run_validate},
 };
 
 void print_help(std::ostream& out) {

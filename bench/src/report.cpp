@@ -1,4 +1,5 @@
 #include "fingerbench/bench/report.hpp"
+#include "fingerbench/bench/tables.hpp"
 
 #include <algorithm>
 #include <cctype>
@@ -200,61 +201,6 @@ std::vector<std::string> group_row(const GroupSummary& g, bool detailed) {
   r.push_back(fixed(g.median_peak_pressure_kpa, 1));
   r.push_back(fixed(g.mean_readjustments, 2));
   return r;
-}
-
-std::string markdown_table(const std::vector<std::string>& header,
-                           const std::vector<std::vector<std::string>>& rows) {
-  auto line = [](const std::vector<std::string>& cells) {
-    std::string s = "|";
-    for (const auto& c : cells) {
-      std::string cell = c;
-      std::replace(cell.begin(), cell.end(), '|', '/');
-      s += " " + cell + " |";
-    }
-    return s + "\n";
-  };
-  // Text columns (policy, object) left, numbers right.
-  std::string out = line(header) + "|";
-  for (const auto& h : header) out += h == "policy" || h == "object" ? " --- |" : " ---: |";
-  out += "\n";
-  for (const auto& r : rows) out += line(r);
-  return out;
-}
-
-std::string html_escape(const std::string& s) {
-  std::string out;
-  for (const char c : s) {
-    switch (c) {
-      case '&':
-        out += "&amp;";
-        break;
-      case '<':
-        out += "&lt;";
-        break;
-      case '>':
-        out += "&gt;";
-        break;
-      case '"':
-        out += "&quot;";
-        break;
-      default:
-        out += c;
-    }
-  }
-  return out;
-}
-
-std::string html_table(const std::vector<std::string>& header,
-                       const std::vector<std::vector<std::string>>& rows) {
-  std::string out = "<table>\n<thead><tr>";
-  for (const auto& h : header) out += "<th>" + html_escape(h) + "</th>";
-  out += "</tr></thead>\n<tbody>\n";
-  for (const auto& r : rows) {
-    out += "<tr>";
-    for (const auto& c : r) out += "<td>" + html_escape(c) + "</td>";
-    out += "</tr>\n";
-  }
-  return out + "</tbody>\n</table>\n";
 }
 
 std::vector<std::vector<std::string>> group_rows(const std::vector<GroupSummary>& groups,

@@ -1,0 +1,20 @@
+#pragma once
+// Tables for the reports (sweep report, validation report): Markdown and HTML.
+#include <string>
+#include <vector>
+
+namespace fingerbench::bench {
+
+// A Markdown table; the columns named in text_columns are left-aligned, the others right-aligned
+// (numbers). '|' in a cell becomes '/'.
+std::string markdown_table(const std::vector<std::string>& header,
+                           const std::vector<std::vector<std::string>>& rows,
+                           const std::vector<std::string>& text_columns = {"policy", "object"});
+
+std::string html_escape(const std::string& s);
+
+// An HTML <table> with a header row; every cell is escaped.
+std::string html_table(const std::vector<std::string>& header,
+                       const std::vector<std::vector<std::string>>& rows);
+
+}  // namespace fingerbench::bench

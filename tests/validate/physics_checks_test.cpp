@@ -1,0 +1,71 @@
+// The physics checks of the fidelity suite (coulomb, graspable, grip-monotone, perfect-planner)
+// can fail: each is fed a deliberately broken configuration through CheckContext::extra, which
+// reaches the physics but not what the check computes its goal from, and must report the failure
+// with its number.
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "fingerbench/validate/check.hpp"
+#include "run_check.hpp"
+
+namespace fingerbench::validate {
+namespace {
+
+using test_support::any_failure_mentions;
+
+CheckResult run_tiny(std::string_view name, Overrides extra) {
+  return test_support::run_scoped(name, std::move(extra));
+}
+
+// The simulated tin weighs twice what the catalogue says: its lightest holding squeeze is about
+// twice Coulomb's for the catalogue's mass.
+TEST(PhysicsChecks, CoulombFailsWhenTheObjectIsHeavierThanItsGoalSays) {
+  const CheckResult r = run_tiny("coulomb", {{"object.mass", "0.88"}});
+  EXPECT_TRUE(r.error.empty()) << r.error;
+  EXPECT_FALSE(r.passed);
+  EXPECT_GT(r.measured, 1.5) << r.measured_text;
+  EXPECT_TRUE(any_failure_mentions(r, "tin mu 0.50")) << r.measured_text;
+}
+
+TEST(PhysicsChecks, GraspableFailsOnAFrictionlessObject) {
+  const CheckResult r = run_tiny("graspable", {{"object.friction", "0.02"}});
+  EXPECT_TRUE(r.error.empty()) << r.error;
+  EXPECT_FALSE(r.passed);
+  EXPECT_EQ(r.measured, 0.0);
+  EXPECT_TRUE(any_failure_mentions(r, "tin:")) << r.measured_text;
+}
+
+// A close target only 1500 counts past the touch (0.4 N*m of position error at the puck's
+// stiffness): a blocked finger cannot push with a limit of several N*m, so the grip stops
+// following the limit (or, this weak, the tin is not even lifted).
+TEST(PhysicsChecks, GripMonotoneFailsWhenTheDriveDoesNotReachItsLimit) {
+  const CheckResult r = run_tiny("grip-monotone", {{"grasp.close_overshoot_counts", "1500"}});
+  EXPECT_TRUE(r.error.empty()) << r.error;
+  EXPECT_FALSE(r.passed);
+  EXPECT_TRUE(any_failure_mentions(r, "against a limit of") ||
+              any_failure_mentions(r, "tin: no finger is blocked"))
+      << r.measured_text;
+}
+
+// A planner that opens every finger 400 counts per step is not a perfect planner.
+TEST(PhysicsChecks, PerfectPlannerFailsWhenThePlanOpensTheFingers) {
+  const CheckResult r = run_tiny("perfect-planner", {{"planner.bias_counts", "-400"}});
+  EXPECT_TRUE(r.error.empty()) << r.error;
+  EXPECT_FALSE(r.passed);
+  EXPECT_GE(r.measured, 1.0) << r.measured_text;
+  EXPECT_TRUE(any_failure_mentions(r, "tin mu 0.5: ")) << r.measured_text;
+}
+
+TEST(PhysicsChecks, EveryCheckIsRegisteredOnceByName) {
+  std::vector<std::string> names;
+  for (const CheckInfo& c : all_checks()) {
+    EXPECT_EQ(find_check(c.name), &c);
+    names.emplace_back(c.name);
+  }
+  EXPECT_EQ(names.size(), 10u);
+  EXPECT_EQ(find_check("no-such-check"), nullptr);
+}
+
+}  // namespace
+}  // namespace fingerbench::validate
