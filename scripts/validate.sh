@@ -8,5 +8,5 @@ root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 "$root/scripts/install-deps.sh"
 cmake -S "$root" -B "$root/build" -DCMAKE_BUILD_TYPE=Release
 cmake --build "$root/build" -j "${FINGERBENCH_JOBS:-2}" --target fingerbench
-"$root/build/bench/fingerbench" validate --jobs "${FINGERBENCH_JOBS:-2}" \
-  --out "$root/results/validation" "$@"
+cd "$root"  # the report records the command; keep its paths relative to the checkout
+build/bench/fingerbench validate --jobs "${FINGERBENCH_JOBS:-2}" --out results/validation "$@"

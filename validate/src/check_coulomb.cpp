@@ -263,15 +263,15 @@ CheckResult check_coulomb(const CheckContext& ctx) {
                {"feather_torque_nm", kFeatherTorqueNm}};
   r.passed = r.failures.empty();
   const std::size_t failing = r.failures.size();
-  if (any_never) {
-    r.measured = kNaN;
-    r.measured_text = std::to_string(failing) + "/" + std::to_string(measured.size()) +
-                      " cases off; some never hold";
-  } else {
-    r.measured = worst_ratio;
-    r.measured_text = "worst " + fmt(worst_ratio, 2) + " x (" + worst_case + "), " +
-                      std::to_string(failing) + "/" + std::to_string(measured.size()) + " off";
-  }
+  const auto never = static_cast<std::size_t>(
+      std::count_if(measured.begin(), measured.end(),
+                    [](const CoulombMeasurement& m) { return !m.holds_at_ceiling; }));
+  // The headline is the worst case that holds; cases that never hold have no ratio (NaN).
+  r.measured = any_never && worst_case.empty() ? kNaN : worst_ratio;
+  r.measured_text = std::to_string(failing) + "/" + std::to_string(measured.size()) + " off";
+  if (never > 0) r.measured_text += ", " + std::to_string(never) + " never hold";
+  if (!worst_case.empty())
+    r.measured_text += "; worst " + fmt(worst_ratio, 2) + " x (" + worst_case + ")";
   return r;
 }
 

@@ -133,7 +133,7 @@ CheckResult check_grip_monotone(const CheckContext& ctx) {
   }
   r.details = {{"cases", rows}, {"mu", kMu}, {"hold_s", kHoldS}, {"torques_nm", torques}};
   r.measured = worst;
-  r.measured_text = "worst |drive/limit-1| " + fmt(worst, 2) +
+  r.measured_text = "drive/limit off by up to " + fmt(100.0 * worst, 0) + " %" +
                     (worst_case.empty() ? "" : " (" + worst_case + ")") + ", " +
                     std::to_string(r.failures.size()) + " failing";
   r.passed = r.failures.empty();
