@@ -4,8 +4,12 @@
 //  * raising the torque never holds worse: an object held at one torque is held at every higher
 //    one, and its slip does not grow by more than 0.5 mm;
 //  * once a finger is blocked on the object, the torque its drive applies at the proximal joint
-//    equals the limit within 5 %.
-// measured: the worst |drive torque / limit - 1| over blocked fingers (goal 0, tolerance 0.05).
+//    equals the limit within 5 %. Above the TorqueSwitch's breakaway torque the proximal gear
+//    slips on its worm shaft and the proximal is pressed with the breakaway torque while the
+//    distal closes on (barrett-hand.md section 1.2): a finger that broke away is held to the
+//    breakaway torque instead, and breaking away with a limit below it is a failure.
+// measured: the worst |drive torque / expected - 1| over blocked fingers (goal 0, tolerance
+// 0.05).
 #include <algorithm>
 #include <cmath>
 
@@ -42,6 +46,7 @@ CheckResult check_grip_monotone(const CheckContext& ctx) {
     levels = 2;
   }
   const sim::Scenario base = load_goal_scenario("default", default_presentation("tin"));
+  const double breakaway_nm = base.hand.breakaway_torque_nm;
   const std::vector<double> torques =
       torque_levels(base.hand.grasp_torque_nm, base.hand.max_torque_nm, levels);
 
@@ -61,13 +66,16 @@ CheckResult check_grip_monotone(const CheckContext& ctx) {
   CheckResult r;
   r.goal = 0.0;
   r.tolerance = kTorqueTolerance;
-  r.goal_text = "drive torque = limit +- 5 % when blocked; never holds worse";
+  r.goal_text =
+      "drive torque = limit (breakaway torque once slipped) +- 5 % when blocked; "
+      "never holds worse";
   r.figure.kind = "lines";
   r.figure.title = "Blocked fingers' drive torque over the torque limit";
   r.figure.xlabel = "grasp torque limit (N*m)";
-  r.figure.ylabel = "mean drive torque / limit";
+  r.figure.ylabel = "mean drive torque / expected";
   r.figure.goal_band = {{1.0 - kTorqueTolerance, 1.0 + kTorqueTolerance}};
-  r.table_header = {"case", "held", "slip (mm)", "sum N (N)", "drive / limit F1, F2, F3"};
+  r.table_header = {"case", "held", "slip (mm)", "sum N (N)",
+                    "drive / limit F1, F2, F3 (b: broken away)"};
   double worst = 0.0;
   std::string worst_case;
   nlohmann::json rows = nlohmann::json::array();
@@ -85,7 +93,12 @@ CheckResult check_grip_monotone(const CheckContext& ctx) {
       for (std::size_t f = 0; f < 3; ++f) {
         if (!p.touching[f] || p.finger_normal_n[f] <= 0.0) continue;
         const double applied = p.torque_limit_nm[f];
-        const double ratio = p.drive_torque_nm[f] / applied;
+        if (p.broken_away[f] && applied < breakaway_nm)
+          r.failures.push_back(name + ": F" + std::to_string(f + 1) +
+                               " broke away with a limit of " + fmt(applied, 3) +
+                               " N*m, below the breakaway torque " + fmt(breakaway_nm, 3));
+        const double expected = p.broken_away[f] ? std::min(applied, breakaway_nm) : applied;
+        const double ratio = p.drive_torque_nm[f] / expected;
         ratio_sum += ratio;
         ++blocked;
         const double off = std::abs(ratio - 1.0);
@@ -95,8 +108,9 @@ CheckResult check_grip_monotone(const CheckContext& ctx) {
         }
         if (off > kTorqueTolerance)
           r.failures.push_back(name + ": F" + std::to_string(f + 1) + " drive " +
-                               fmt(p.drive_torque_nm[f], 3) + " N*m against a limit of " +
-                               fmt(applied, 3) + " (" + fmt(100.0 * (ratio - 1.0), 0) + " %)");
+                               fmt(p.drive_torque_nm[f], 3) + " N*m against " +
+                               (p.broken_away[f] ? "its breakaway torque " : "a limit of ") +
+                               fmt(expected, 3) + " (" + fmt(100.0 * (ratio - 1.0), 0) + " %)");
       }
       const bool held = p.lifted && p.slip_mm <= kHeldSlipMm;
       if (l > 0 && held_before && !held)
@@ -109,7 +123,8 @@ CheckResult check_grip_monotone(const CheckContext& ctx) {
       std::string ratios;
       for (std::size_t f = 0; f < 3; ++f)
         ratios +=
-            (f ? ", " : "") + (p.touching[f] ? fmt(p.drive_torque_nm[f] / p.torque_limit_nm[f], 2)
+            (f ? ", " : "") + (p.touching[f] ? fmt(p.drive_torque_nm[f] / p.torque_limit_nm[f], 2) +
+                                                   (p.broken_away[f] ? " b" : "")
                                              : std::string("-"));
       r.table_rows.push_back(
           {name, held ? "yes" : "no", fmt(p.slip_mm, 2), fmt(p.contacts.normal_sum_n, 2), ratios});
@@ -125,15 +140,20 @@ CheckResult check_grip_monotone(const CheckContext& ctx) {
                       {"normal_sum_n", p.contacts.normal_sum_n},
                       {"drive_torque_nm", p.drive_torque_nm},
                       {"applied_limit_nm", p.torque_limit_nm},
+                      {"broken_away", p.broken_away},
                       {"touching", p.touching}});
     }
     if (!ever_blocked)
       r.failures.push_back(objects[o] + ": no finger is blocked on it at any torque (not grasped)");
     r.figure.series.push_back(s);
   }
-  r.details = {{"cases", rows}, {"mu", kMu}, {"hold_s", kHoldS}, {"torques_nm", torques}};
+  r.details = {{"cases", rows},
+               {"mu", kMu},
+               {"hold_s", kHoldS},
+               {"torques_nm", torques},
+               {"breakaway_torque_nm", breakaway_nm}};
   r.measured = worst;
-  r.measured_text = "drive/limit off by up to " + fmt(100.0 * worst, 0) + " %" +
+  r.measured_text = "drive torque off its goal by up to " + fmt(100.0 * worst, 0) + " %" +
                     (worst_case.empty() ? "" : " (" + worst_case + ")") + ", " +
                     std::to_string(r.failures.size()) + " failing";
   r.passed = r.failures.empty();

@@ -139,6 +139,7 @@ HoldProbe hold_probe(const std::string& scenario, const Overrides& own, const Ch
       probe.drive_torque_nm[i] = std::abs(scene.hand().proximal_drive_torque_nm(f));
       probe.torque_limit_nm[i] = scene.hand().applied_torque_limit(f);
       probe.touching[i] = scene.finger_touching(f);
+      probe.broken_away[i] = scene.hand().broken_away(f);
       probe.finger_normal_n[i] = scene.finger_normal_force_n(f);
     }
     sim::TaskPhaseResult result;

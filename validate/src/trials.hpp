@@ -79,6 +79,7 @@ struct HoldProbe {
   GraspContacts contacts;          // averaged over the last 0.5 s of the hold
   std::array<double, 3> drive_torque_nm{};  // each proximal motor's torque at the end
   std::array<double, 3> torque_limit_nm{};  // each finger's applied limit at the end
+  std::array<bool, 3> broken_away{};        // each finger's TorqueSwitch has slipped
   std::array<bool, 3> touching{};           // each finger touches the object at the end
   std::array<double, 3> finger_normal_n{};  // each finger's normal force on the object, N
   double total_mass_kg = 0.0;
