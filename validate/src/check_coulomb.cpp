@@ -37,7 +37,7 @@ struct CoulombCase {
 
 struct CoulombMeasurement {
   CoulombCase c;
-  bool holds_at_ceiling = false;  // at the ceiling or, failing that, at the default torque
+  bool ever_holds = false;        // at the ceiling or, failing that, at the default torque
   bool holds_at_feather = false;  // even at kFeatherTorqueNm: the boundary is not resolved
   double ceiling_nm = 0.0;
   double holding_torque_nm = kNaN;  // lightest grasp torque that held
@@ -48,7 +48,7 @@ struct CoulombMeasurement {
   int probes = 0;
   nlohmann::json trace = nlohmann::json::array();  // every probe: torque, held, slip, sum N
   double ratio() const {
-    if (!holds_at_ceiling) return kNaN;
+    if (!ever_holds) return kNaN;
     return at_holding.contacts.capacity_n(at_holding.mu) / (at_holding.total_mass_kg * kGravity);
   }
 };
@@ -96,8 +96,8 @@ CoulombMeasurement measure(const CoulombCase& c, int bisection_steps, const Chec
     high = m.at_default;
     top = m.default_torque_nm;
   }
-  m.holds_at_ceiling = holds(high);
-  if (!m.holds_at_ceiling) return m;
+  m.ever_holds = holds(high);
+  if (!m.ever_holds) return m;
   if (const HoldProbe feather = probe(kFeatherTorqueNm); holds(feather)) {
     m.holds_at_feather = true;
     m.holding_torque_nm = kFeatherTorqueNm;
@@ -201,7 +201,7 @@ CheckResult check_coulomb(const CheckContext& ctx) {
     nlohmann::json row = {{"object", m.c.object},
                           {"mu", m.c.mu},
                           {"ceiling_nm", m.ceiling_nm},
-                          {"holds_at_ceiling", m.holds_at_ceiling},
+                          {"ever_holds", m.ever_holds},
                           {"probes", m.probes},
                           {"ratio", std::isfinite(ratio) ? nlohmann::json(ratio) : nullptr},
                           {"default_torque_nm", m.default_torque_nm},
@@ -217,14 +217,13 @@ CheckResult check_coulomb(const CheckContext& ctx) {
       const double needed = g.normal_sum_n * m.at_holding.total_mass_kg * kGravity /
                             std::max(1e-12, g.capacity_n(m.at_holding.mu));
       r.table_rows.push_back(
-          {name, m.holds_at_ceiling ? fmt(m.holding_torque_nm, 3) : "never holds",
-           m.holds_at_ceiling ? fmt(g.normal_sum_n, 2) : "-",
-           m.holds_at_ceiling ? fmt(needed, 2) : "-", fmt(ratio, 2),
-           m.holds_at_ceiling && g.normal_sum_n > 0 ? fmt(g.capacity_per_mu_n / g.normal_sum_n, 3)
-                                                    : "-",
+          {name, m.ever_holds ? fmt(m.holding_torque_nm, 3) : "never holds",
+           m.ever_holds ? fmt(g.normal_sum_n, 2) : "-", m.ever_holds ? fmt(needed, 2) : "-",
+           fmt(ratio, 2),
+           m.ever_holds && g.normal_sum_n > 0 ? fmt(g.capacity_per_mu_n / g.normal_sum_n, 3) : "-",
            fmt(num(d, "mu_crit_plain"), 3) + " / " + fmt(num(d, "mu_crit_corrected"), 3)});
     }
-    if (m.holds_at_ceiling) {
+    if (m.ever_holds) {
       row["holding_torque_nm"] = m.holding_torque_nm;
       row["at_holding_torque"] = probe_json(m.at_holding);
     }
@@ -234,7 +233,7 @@ CheckResult check_coulomb(const CheckContext& ctx) {
     FigureSeries& s = r.figure.series[static_cast<std::size_t>(mu_index)];
     s.x.push_back(static_cast<double>(obj_index) + 0.1 * (static_cast<double>(mu_index) - 1.0));
     s.y.push_back(ratio);
-    if (!m.holds_at_ceiling) {
+    if (!m.ever_holds) {
       any_never = true;
       r.failures.push_back(name + ": never holds 5 s: at " + fmt(m.default_torque_nm, 2) + " N*m " +
                            hold_verdict(m.at_default) + ", at the drive's ceiling " +
@@ -263,9 +262,8 @@ CheckResult check_coulomb(const CheckContext& ctx) {
                {"feather_torque_nm", kFeatherTorqueNm}};
   r.passed = r.failures.empty();
   const std::size_t failing = r.failures.size();
-  const auto never = static_cast<std::size_t>(
-      std::count_if(measured.begin(), measured.end(),
-                    [](const CoulombMeasurement& m) { return !m.holds_at_ceiling; }));
+  const auto never = static_cast<std::size_t>(std::count_if(
+      measured.begin(), measured.end(), [](const CoulombMeasurement& m) { return !m.ever_holds; }));
   // The headline is the worst case that holds; cases that never hold have no ratio (NaN).
   r.measured = any_never && worst_case.empty() ? kNaN : worst_ratio;
   r.measured_text = std::to_string(failing) + "/" + std::to_string(measured.size()) + " off";

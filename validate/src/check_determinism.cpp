@@ -9,10 +9,8 @@
 //    with --jobs 1 and --jobs 2, their databases compared by determinism::compare_databases
 //    (every trial row, parameter, series sample and event).
 // measured = the number of cases that are not identical; goal 0, tolerance 0.
-#include <fcntl.h>
-#include <spawn.h>
 #include <sqlite3.h>
-#include <sys/wait.h>
+
 #include <unistd.h>
 
 #include <algorithm>
@@ -31,6 +29,7 @@
 
 #include "checks.hpp"
 #include "fingerbench/bench/sqlite.hpp"
+#include "fingerbench/bench/subprocess.hpp"
 #include "fingerbench/validate/determinism.hpp"
 #include "trials.hpp"
 
@@ -396,38 +395,6 @@ std::string sweep_yaml(const CheckContext& ctx, int& trials) {
   return y.str();
 }
 
-// Runs `exe args...` with stdout and stderr into `log`; returns its exit status.
-int run_child(const std::filesystem::path& exe, const std::vector<std::string>& args,
-              const std::filesystem::path& log) {
-  std::vector<std::string> all{exe.string()};
-  all.insert(all.end(), args.begin(), args.end());
-  std::vector<char*> argv;
-  for (std::string& a : all) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, log.c_str(),
-                                   O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  posix_spawn_file_actions_adddup2(&actions, STDOUT_FILENO, STDERR_FILENO);
-  pid_t pid = 0;
-  const int spawned = posix_spawn(&pid, exe.c_str(), &actions, nullptr, argv.data(), environ);
-  posix_spawn_file_actions_destroy(&actions);
-  if (spawned != 0)
-    throw std::runtime_error("cannot run " + exe.string() + ": " + std::strerror(spawned));
-  int status = 0;
-  while (waitpid(pid, &status, 0) < 0)
-    if (errno != EINTR) throw std::runtime_error(std::string("waitpid: ") + std::strerror(errno));
-  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-}
-
-std::string tail_of(const std::filesystem::path& file) {
-  std::ifstream in(file);
-  std::string line, last;
-  while (std::getline(in, line))
-    if (!line.empty()) last = line;
-  return last;
-}
-
 determinism::CaseResult sweep_case(const CheckContext& ctx) {
   int trials = 0;
   const std::string yaml = sweep_yaml(ctx, trials);
@@ -467,7 +434,10 @@ determinism::CaseResult sweep_case(const CheckContext& ctx) {
                                     "--out", db[i].string()};
       for (const auto& [k, v] : ctx.extra) args.insert(args.end(), {"--set", k + "=" + v});
       try {
-        status[i] = run_child(ctx.self_exe, args, log[i]);
+        args.insert(args.begin(), ctx.self_exe.string());
+        bench::ProgramOptions options;
+        options.output = log[i];
+        status[i] = bench::run_program(args, options);
       } catch (const std::exception& e) {
         failure[i] = e.what();
       }
@@ -486,7 +456,7 @@ determinism::CaseResult sweep_case(const CheckContext& ctx) {
       if (status[i] != 0)
         throw std::runtime_error("fingerbench sweep --jobs " + std::to_string(i + 1) +
                                  " exited with " + std::to_string(status[i]) + ": " +
-                                 tail_of(log[i]));
+                                 bench::last_line(log[i]));
     }
     // Two empty databases would be identical too: the trials must all be there, and real.
     {

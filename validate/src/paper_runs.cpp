@@ -1,9 +1,5 @@
 #include "paper_runs.hpp"
 
-#include <fcntl.h>
-#include <spawn.h>
-#include <sys/wait.h>
-
 #include <cerrno>
 #include <cstring>
 #include <fstream>
@@ -11,13 +7,12 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "fingerbench/bench/subprocess.hpp"
 #include "fingerbench/bench/trial_folder.hpp"
 #include "fingerbench/sim/hand_config.hpp"
 #include "fingerbench/sim/planner.hpp"
 #include "fingerbench/sim/scenario.hpp"
 #include "trials.hpp"
-
-extern char** environ;
 
 namespace fingerbench::validate {
 namespace {
@@ -41,15 +36,6 @@ std::string read_text(const std::filesystem::path& path) {
   std::ostringstream s;
   s << in.rdbuf();
   return s.str();
-}
-
-// The last non-empty line of a child's log, for an error message.
-std::string last_line(const std::filesystem::path& log) {
-  std::ifstream in(log);
-  std::string line, last;
-  while (std::getline(in, line))
-    if (!line.empty()) last = line;
-  return last;
 }
 
 // A name's FNV-1a hash: std::hash differs between standard libraries, the seeds must not.
@@ -147,32 +133,14 @@ TrialRecord run_trial_with_sse2_libm(const std::filesystem::path& exe,
     args.emplace_back("--set");
     args.push_back(key + "=" + value);
   }
-  std::vector<std::string> env;
-  for (char** e = environ; *e != nullptr; ++e)
-    if (std::strncmp(*e, "GLIBC_TUNABLES=", 15) != 0) env.emplace_back(*e);
-  env.push_back(std::string("GLIBC_TUNABLES=") + kSse2LibmTunables);
-  std::vector<char*> argv, envp;
-  for (std::string& a : args) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  for (std::string& e : env) envp.push_back(e.data());
-  envp.push_back(nullptr);
-
   const std::filesystem::path log = dir / "log.txt";
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_addopen(&actions, 1, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  posix_spawn_file_actions_adddup2(&actions, 1, 2);
-  pid_t pid = 0;
-  const int spawned = posix_spawn(&pid, argv[0], &actions, nullptr, argv.data(), envp.data());
-  posix_spawn_file_actions_destroy(&actions);
-  if (spawned != 0)
-    throw std::runtime_error("cannot start " + exe.string() + ": " + std::strerror(spawned));
-  int status = 0;
-  while (waitpid(pid, &status, 0) < 0)
-    if (errno != EINTR) throw std::runtime_error(std::string("waitpid: ") + std::strerror(errno));
-  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0)
+  bench::ProgramOptions options;
+  options.output = log;
+  options.environment = {std::string("GLIBC_TUNABLES=") + kSse2LibmTunables};
+  const int status = bench::run_program(args, options);
+  if (status != 0)
     throw std::runtime_error("SSE2-libm child run of " + request.scenario + " failed (status " +
-                             std::to_string(status) + "): " + last_line(log));
+                             std::to_string(status) + "): " + bench::last_line(log));
   TrialRecord trial = read_trial(nlohmann::json::parse(read_text(dir / "trial" / "summary.json")),
                                  read_text(dir / "trial" / "series.csv"));
   std::filesystem::remove_all(dir);  // read; a failed run's folder stays for its log
