@@ -13,11 +13,6 @@ thresholds:
   contact_floor_kpa: 1.0
 hand:
   grasp_torque_nm: 0.35
-  # The drive's ceiling, as in paper-cylinder.yaml (uncertain, see there).
-  max_torque_nm: 3.75
-grasp:
-  # The worm drives hold their place after the lift (paper-cylinder.yaml says why).
-  hold_torque_nm: 0.8
 tactile:
   # The pads' compliant cover, as in the paper scenarios (estimate).
   layer_thickness_mm: 3

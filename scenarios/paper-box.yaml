@@ -43,12 +43,6 @@ hand:
   # readjustment threshold and its readjustments (position steps under the hold) cancel the
   # planned opening until the increments run out and the task stops on F3 weak contact.
   grasp_torque_nm: 1.0
-  # The drive's ceiling, as in paper-cylinder.yaml (no readjustment reaches it here).
-  max_torque_nm: 3.75
-grasp:
-  # Equal to the grasp torque, so that the hold keeps the squeeze of the grasp (a lower ceiling
-  # capped it: 0.8 gave 32 / 47 / 41 kPa instead of 37 / 57 / 48).
-  hold_torque_nm: 1.0
 tactile:
   layer_thickness_mm: 3
   layer_exponent: 0.5

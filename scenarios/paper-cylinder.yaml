@@ -23,23 +23,6 @@ hand:
   # Closing torque: gives 7-12 / 10-12 / 21 kPa on F1/F2/F3 after the lift, the paper's order
   # (12 / 6 / 39 kPa: F3 alone opposes F1 + F2, so it carries twice the force).
   grasp_torque_nm: 0.35
-  # The drive's ceiling at the proximal joint, one value for all the paper scenarios. Uncertain:
-  # the BH8's rated fingertip force (~15-20 N, fact sheet 1.7) at a 0.12 m lever is ~2 N*m, the
-  # puck default MT = 2200 read through IPNM/125 is ~14 N*m. The task loop clips increments at
-  # the ceiling: once F3 saturates its readjustments no longer raise its squeeze, and the pressure
-  # of its contact, moving towards the fingertip, decays to the safety threshold (the paper's
-  # ending). Measured band (FMA libm; 3.75 and 4.0 also with the SSE2 libm): this cylinder ends
-  # on F3 weak contact for ceilings 2.0-4.0 N*m (at 4.5 and 5.0 F3 is held at ~20 kPa and the
-  # task ends on a pressure jump of F2), and paper-sphere completes for 3.5-5.0 N*m (its F3
-  # climbs to 3.6-3.7 N*m; at 3.5 it saturates near the end and still completes, at 3.0 it
-  # saturates early and the task stops on F3 weak contact). 3.75 N*m (MT 600) is the middle of
-  # the overlap, so one hand reproduces both runs.
-  max_torque_nm: 3.75
-grasp:
-  # The BH8-280's worm drives are not backdrivable: after the lift the fingers hold their place
-  # (a stiff position hold with this torque ceiling) and the squeeze follows the position
-  # targets, so the planner's idealised steps change the pressure, as in the paper.
-  hold_torque_nm: 0.8
 tactile:
   # The PPS pads' compliant cover (not published, estimate): 3 mm, with a Hertz-like profile
   # (p ~ sqrt(compression), exponent 0.5, the elliptical line-contact profile of an elastic layer).

@@ -32,12 +32,7 @@ hand:
   # readjustment threshold. 0.22 N*m left F3 at 18 kPa, which 8 increments could not lift above
   # its safety threshold (weak-contact stop at the first step).
   grasp_torque_nm: 0.25
-  # The drive's ceiling, as in paper-cylinder.yaml (which gives the measured band): F3 is
-  # readjusted for the whole path and climbs to 3.6-3.7 N*m; at 3.0 N*m it saturates early and
-  # the task stops on F3 weak contact.
-  max_torque_nm: 3.75
 grasp:
-  hold_torque_nm: 0.8
   # Palm frame: 8 mm above the F1/F2 midline (towards F2), 15 mm above the palm. A ball touches
   # the parallel F1 and F2 only with their link edges, 25 mm off its centre; centred, F1 below
   # carries all the weight and F2 above loses contact. 8 mm up, F2 touches nearer the ball's

@@ -5,6 +5,7 @@
 #include <BulletDynamics/Featherstone/btMultiBody.h>
 #include <BulletDynamics/Featherstone/btMultiBodyDynamicsWorld.h>
 #include <BulletDynamics/Featherstone/btMultiBodyGearConstraint.h>
+#include <BulletDynamics/Featherstone/btMultiBodyJointLimitConstraint.h>
 #include <BulletDynamics/Featherstone/btMultiBodyJointMotor.h>
 #include <BulletDynamics/Featherstone/btMultiBodyLinkCollider.h>
 #include <algorithm>
@@ -79,15 +80,25 @@ void perturb_distal(kin::JointAngles& q, int k, double d) {
   q.distal_rad[static_cast<std::size_t>(k)] += d;
 }
 
-// Joint servo shared by every motor: velocity target proportional to the error (capped), and a
-// torque cap that grows with the error up to the limit (the puck's saturated P loop at stall).
+// Below this joint speed a finger counts as stalled (a blocked finger creeps at far less).
+constexpr double kStallSpeedRadS = 0.05;
+constexpr double kStallFilterS = 0.02;
+// A joint-limit bound far outside any joint range: that side of the worm lock is off.
+constexpr double kOpenBound = 100.0;
+
+// Joint servo shared by every motor: velocity target proportional to the error (capped), pushing
+// with at most max_torque (the row's impulse bound).
 void servo(btMultiBodyJointMotor* m, double error, double speed_gain, double max_speed,
-           double stiffness, double max_torque, double dt) {
+           double max_torque, double dt) {
   const double v = std::clamp(speed_gain * error, -max_speed, max_speed);
-  const double torque = std::min(max_torque, stiffness * std::abs(error));
   m->setPositionTarget(0.0, 0.0);
   m->setVelocityTarget(v, 1.0);
-  m->setMaxAppliedImpulse(torque * dt);
+  m->setMaxAppliedImpulse(std::max(0.0, max_torque) * dt);
+}
+
+// A P loop whose torque saturates at the limit (the spread and the distal after breakaway).
+double p_torque(double error, double stiffness, double limit) {
+  return std::min(limit, stiffness * std::abs(error));
 }
 
 [[noreturn]] void invalid(const std::string& field, double v, const char* why) {
@@ -149,6 +160,8 @@ void validate(const HandConfig& c) {
   non_negative("drive.distal_torque_ratio", c.drive.distal_torque_ratio);
   non_negative("drive.link_friction", c.drive.link_friction);
   non_negative("drive.torque_units_per_nm", c.drive.torque_units_per_nm);
+  non_negative("drive.worm_holding_torque_nm", c.drive.worm_holding_torque_nm);
+  non_negative("drive.integral_time_s", c.drive.integral_time_s);
   if (c.drive.default_torque_limit_nm > c.drive.max_torque_limit_nm) {
     invalid("drive.default_torque_limit_nm", c.drive.default_torque_limit_nm,
             "exceeds drive.max_torque_limit_nm");
@@ -346,6 +359,14 @@ void HandBody::build(World& world) {
     gear->setMaxAppliedImpulse(config_.drive.coupling_max_torque_nm * world.dt_s());
     coupling_[k] = gear.get();
     add(std::move(gear));
+    // The worm's lock: a joint limit whose bounds follow the joint (drive_finger), so it holds
+    // the angle against the load with at most worm_holding_torque_nm.
+    auto lock = std::make_unique<btMultiBodyJointLimitConstraint>(mb_, proximal_link(f),
+                                                                  -kOpenBound, kOpenBound);
+    lock->finalizeMultiDof();
+    lock->setMaxAppliedImpulse(0.0);
+    worm_lock_[k] = lock.get();
+    add(std::move(lock));
   }
   target_counts_ = motor_counts();
 }
@@ -430,6 +451,77 @@ void HandBody::drive_wrist(double dt_s) {
   }
 }
 
+HandBody::PidOutput HandBody::pid(FingerState& f, double error, double dt_s) {
+  const FingerDriveConfig& d = config_.drive;
+  const double limit = f.applied_torque_limit_nm;
+  const auto output = [&](double integral) {
+    return d.stiffness_nm_per_rad *
+           (error + (d.integral_time_s > 0.0 ? integral / d.integral_time_s : 0.0));
+  };
+  // Anti-windup: frozen while the proportional term alone saturates (a finger on its way), else
+  // wound only as far as the output reaches the limit, so a stalled finger's output sits exactly
+  // at the limit and unwinds as soon as the error turns.
+  const double bound_rad = limit / d.stiffness_nm_per_rad;
+  if (d.integral_time_s > 0.0 && std::abs(error) < bound_rad) {
+    const double ti = d.integral_time_s;
+    f.integral_rad_s = std::clamp(f.integral_rad_s + error * dt_s, (-bound_rad - error) * ti,
+                                  (bound_rad - error) * ti);
+  }
+  const double u = output(f.integral_rad_s);
+  constexpr double kSaturated = 1.0 - 1e-9;
+  return {std::clamp(u, -limit, limit), std::abs(u) >= limit * kSaturated};
+}
+
+void HandBody::drive_proximal(int finger, FingerState& f, double error, double dt_s) {
+  const FingerDriveConfig& d = config_.drive;
+  const PidOutput u = pid(f, error, dt_s);
+  // The joint speed low-passed over kStallFilterS: a finger pressed on the object jitters at a
+  // few centiradians per second from step to step, but does not advance.
+  const double alpha = dt_s / (kStallFilterS + dt_s);
+  f.filtered_speed_rad_s +=
+      alpha * (mb_->getJointVel(proximal_link(finger)) - f.filtered_speed_rad_s);
+  const double speed = f.filtered_speed_rad_s;
+  btMultiBodyJointMotor* m = proximal_motor_[index(finger)];
+  // A saturated puck stalled on the object is a torque source at its limit (MT): applied as a
+  // joint torque, it is exact whatever the solver's iterations (a velocity row with the limit as
+  // its bound fell to half of it at 50 iterations, as the grasp's contact rows under-converge).
+  if (u.saturated && std::abs(speed) < kStallSpeedRadS) {
+    mb_->addJointTorque(proximal_link(finger), u.torque_nm);
+    f.explicit_torque_nm = u.torque_nm;
+    servo(m, 0.0, 0.0, 0.0, 0.0, dt_s);
+    return;
+  }
+  // Moving, or inside the proportional band: the implicit velocity row (stable at 240 Hz).
+  f.explicit_torque_nm = 0.0;
+  const bool towards_target = u.torque_nm * error >= 0.0;
+  servo(m, error, d.speed_gain_per_s, d.max_speed_rad_s,
+        towards_target ? std::abs(u.torque_nm) : 0.0, dt_s);
+}
+
+void HandBody::hold_worm(std::size_t k, WormHold hold, double q2, double dt_s) {
+  btMultiBodyJointLimitConstraint* lock = worm_lock_[k];
+  FingerState& f = fingers_[k];
+  const double holding_nm = config_.drive.worm_holding_torque_nm;
+  if (hold == WormHold::Released || holding_nm == 0.0) {
+    f.worm_hold = WormHold::Released;
+    lock->setLowerBound(-kOpenBound);
+    lock->setUpperBound(kOpenBound);
+    lock->setMaxAppliedImpulse(0.0);
+    return;
+  }
+  // The lock angle follows the joint only the way the motor drives it and never gives back: a
+  // bound reset to the joint every step would let the solver's small violations creep on (a
+  // finger opened ~5 counts a step under its neighbours' squeeze that way). Bullet's limit rows
+  // act only at or past a bound and correct a violation with the contact ERP.
+  if (f.worm_hold != hold) f.worm_lock_rad = q2;
+  f.worm_hold = hold;
+  f.worm_lock_rad = hold == WormHold::AgainstOpening ? std::max(f.worm_lock_rad, q2)
+                                                     : std::min(f.worm_lock_rad, q2);
+  lock->setLowerBound(hold == WormHold::AgainstOpening ? f.worm_lock_rad : -kOpenBound);
+  lock->setUpperBound(hold == WormHold::AgainstClosing ? f.worm_lock_rad : kOpenBound);
+  lock->setMaxAppliedImpulse(holding_nm * dt_s);
+}
+
 void HandBody::drive_finger(int finger, double dt_s) {
   const std::size_t k = index(finger);
   const FingerDriveConfig& d = config_.drive;
@@ -441,23 +533,31 @@ void HandBody::drive_finger(int finger, double dt_s) {
   if (f.broken_away && q2_target < q2) f.broken_away = false;  // motor opened: clutch re-engages
 
   if (!f.broken_away) {
-    servo(proximal_motor_[k], q2_target - q2, d.speed_gain_per_s, d.max_speed_rad_s,
-          d.stiffness_nm_per_rad, f.applied_torque_limit_nm, dt_s);
+    const double error = q2_target - q2;
+    drive_proximal(finger, f, error, dt_s);
+    hold_worm(k, error >= 0.0 ? WormHold::AgainstOpening : WormHold::AgainstClosing, q2, dt_s);
     distal_motor_[k]->setVelocityTarget(0.0, 1.0);
     distal_motor_[k]->setMaxAppliedImpulse(0.0);
     coupling_[k]->setMaxAppliedImpulse(d.coupling_max_torque_nm * dt_s);
     return;
   }
+  // The proximal gear slips on the worm shaft: the clutch, not the worm, holds it (below).
+  hold_worm(k, WormHold::Released, q2, dt_s);
   // Broken away: the slipping clutch presses the proximal with the breakaway torque; the motor
   // runs on and drives the distal (absolute angle = counts / 93.75:1).
+  f.integral_rad_s = 0.0;
+  f.explicit_torque_nm = 0.0;
   servo(proximal_motor_[k], q2_target - q2, d.speed_gain_per_s, d.max_speed_rad_s,
-        d.stiffness_nm_per_rad, std::min(f.applied_torque_limit_nm, d.breakaway_torque_nm), dt_s);
+        p_torque(q2_target - q2, d.stiffness_nm_per_rad,
+                 std::min(f.applied_torque_limit_nm, d.breakaway_torque_nm)),
+        dt_s);
   const double q3_target =
       std::clamp(counts / kCountsPerRadDistalAbs - q2, 0.0, kin::kDistalMaxRad);
   const double distal_torque =
       d.distal_torque_ratio * std::max(0.0, f.applied_torque_limit_nm - d.breakaway_torque_nm);
   servo(distal_motor_[k], q3_target - q3, d.speed_gain_per_s, d.max_speed_rad_s,
-        d.stiffness_nm_per_rad * d.distal_torque_ratio, distal_torque, dt_s);
+        p_torque(q3_target - q3, d.stiffness_nm_per_rad * d.distal_torque_ratio, distal_torque),
+        dt_s);
   coupling_[k]->setMaxAppliedImpulse(0.0);
 }
 
@@ -470,7 +570,8 @@ void HandBody::before_step(double dt_s) {
   for (int i = 0; i < 2; ++i) {
     const double q = mb_->getJointPos(knuckle_link(i + 1));
     servo(spread_motor_[static_cast<std::size_t>(i)], spread_target - q, d.speed_gain_per_s,
-          d.spread_max_speed_rad_s, d.spread_stiffness_nm_per_rad, d.spread_torque_nm, dt_s);
+          d.spread_max_speed_rad_s,
+          p_torque(spread_target - q, d.spread_stiffness_nm_per_rad, d.spread_torque_nm), dt_s);
   }
   for (int f = 1; f <= core::kFingerCount; ++f) drive_finger(f, dt_s);
 }
@@ -493,7 +594,11 @@ void HandBody::after_step(double dt_s, const HandContactForces& forces) {
 }
 
 double HandBody::proximal_drive_torque_nm(int finger) const {
-  return proximal_motor_[index(finger)]->getAppliedImpulse(0) / world_.dt_s();
+  // Either the explicit torque of a stalled, saturated drive or the row's (whose last impulse
+  // Bullet keeps while the row is off).
+  const std::size_t k = index(finger);
+  if (fingers_[k].explicit_torque_nm != 0.0) return fingers_[k].explicit_torque_nm;
+  return proximal_motor_[k]->getAppliedImpulse(0) / world_.dt_s();
 }
 
 kin::JointAngles HandBody::joint_angles() const {

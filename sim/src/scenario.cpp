@@ -5,6 +5,7 @@
 #include <cstdlib>
 #include <numbers>
 
+#include "fingerbench/core/kinematics.hpp"
 #include "fingerbench/core/policy_registry.hpp"
 #include "fingerbench/io/config.hpp"
 #include "fingerbench/io/thresholds_file.hpp"
@@ -201,6 +202,9 @@ Scenario load_scenario(const std::string& name_or_path, std::span<const std::str
         hand->positive("stiffness_nm_per_rad", s.hand.stiffness_nm_per_rad);
     s.hand.torque_units_per_nm =
         hand->non_negative("torque_units_per_nm", s.hand.torque_units_per_nm);
+    s.hand.worm_holding_torque_nm =
+        hand->non_negative("worm_holding_torque_nm", s.hand.worm_holding_torque_nm);
+    s.hand.integral_time_s = hand->non_negative("integral_time_s", s.hand.integral_time_s);
     if (s.hand.grasp_torque_nm > s.hand.max_torque_nm)
       hand->get("grasp_torque_nm").fail("exceeds hand.max_torque_nm");
   }
@@ -209,11 +213,12 @@ Scenario load_scenario(const std::string& name_or_path, std::span<const std::str
       s.grasp.object_in_palm_m = grasp->vector3("object_in_palm_m");
     s.grasp.close_time_s = grasp->positive("close_time_s", s.grasp.close_time_s);
     s.grasp.settle_time_s = grasp->non_negative("settle_time_s", s.grasp.settle_time_s);
-    s.grasp.close_overshoot_counts =
-        grasp->non_negative("close_overshoot_counts", s.grasp.close_overshoot_counts);
-    s.grasp.hold_torque_nm = grasp->non_negative("hold_torque_nm", s.grasp.hold_torque_nm);
-    if (s.grasp.hold_torque_nm > s.hand.max_torque_nm)
-      grasp->get("hold_torque_nm").fail("exceeds hand.max_torque_nm");
+    if (grasp->has("close_overshoot_counts"))
+      s.grasp.close_overshoot_counts = grasp->non_negative("close_overshoot_counts", 0.0);
+    // Removed with the stiff position hold it configured: the worm drive holds the fingers now.
+    if (grasp->has("hold_torque_nm"))
+      grasp->get("hold_torque_nm")
+          .fail("was removed: the fingers' worm drives hold them (hand.worm_holding_torque_nm)");
   }
   if (const auto lift = root.optional_mapping("lift")) {
     s.lift.height_m = lift->non_negative("height_m", s.lift.height_m);
@@ -266,6 +271,9 @@ Scenario load_scenario(const std::string& name_or_path, std::span<const std::str
     s.physics.rate_hz = physics->number("rate_hz", s.physics.rate_hz, {60.0, 10000.0});
     s.physics.solver_iterations = static_cast<int>(
         physics->integer("solver_iterations", s.physics.solver_iterations, 1, 1000));
+    s.physics.articulated_warmstarting =
+        physics->boolean("articulated_warmstarting", s.physics.articulated_warmstarting);
+    s.physics.friction_anchors = physics->boolean("friction_anchors", s.physics.friction_anchors);
   }
   if (const auto table = root.optional_mapping("table")) {
     s.table.enabled = table->boolean("enabled", true);
@@ -352,12 +360,13 @@ nlohmann::json scenario_params_json(const Scenario& s) {
                {"breakaway_torque_nm", s.hand.breakaway_torque_nm},
                {"max_torque_nm", s.hand.max_torque_nm},
                {"stiffness_nm_per_rad", s.hand.stiffness_nm_per_rad},
-               {"torque_units_per_nm", s.hand.torque_units_per_nm}};
+               {"torque_units_per_nm", s.hand.torque_units_per_nm},
+               {"worm_holding_torque_nm", s.hand.worm_holding_torque_nm},
+               {"integral_time_s", s.hand.integral_time_s}};
   if (s.hand.spread_rad) j["hand"]["spread_rad"] = *s.hand.spread_rad;
   j["grasp"] = {{"close_time_s", s.grasp.close_time_s},
                 {"settle_time_s", s.grasp.settle_time_s},
-                {"close_overshoot_counts", s.grasp.close_overshoot_counts},
-                {"hold_torque_nm", s.grasp.hold_torque_nm}};
+                {"close_overshoot_counts", s.grasp.overshoot_counts(s.hand)}};
   if (s.grasp.object_in_palm_m) j["grasp"]["object_in_palm_m"] = vec3(*s.grasp.object_in_palm_m);
   j["lift"] = {{"height_m", s.lift.height_m},
                {"speed_m_s", s.lift.speed_m_s},
@@ -390,6 +399,7 @@ nlohmann::json scenario_params_json(const Scenario& s) {
   j["physics"] = {{"rate_hz", s.physics.rate_hz},
                   {"solver_iterations", s.physics.solver_iterations},
                   {"friction_anchors", s.physics.friction_anchors},
+                  {"articulated_warmstarting", s.physics.articulated_warmstarting},
                   {"contact_erp", s.physics.contact_erp},
                   {"friction_erp", s.physics.friction_erp},
                   {"split_impulse", false},
@@ -403,6 +413,11 @@ nlohmann::json scenario_params_json(const Scenario& s) {
                {"hold_time_s", s.task.hold_time_s},
                {"drop_distance_m", s.task.drop_distance_m}};
   return j;
+}
+
+double GraspSetup::overshoot_counts(const HandSetup& hand) const {
+  if (close_overshoot_counts) return *close_overshoot_counts;
+  return core::kinematics::proximal_counts(hand.max_torque_nm / hand.stiffness_nm_per_rad);
 }
 
 }  // namespace fingerbench::sim

@@ -24,7 +24,7 @@ namespace {
 
 namespace kin = core::kinematics;
 
-constexpr double kHoldSettleS = 0.1;  // three tactile frames
+constexpr double kRetargetSettleS = 0.1;  // three tactile frames
 
 // Lowest point of the object's primitives in world z (cylinders and capsules exactly, boxes by
 // their corners), so that the table can be put right under the object.
@@ -102,23 +102,6 @@ std::vector<core::MotorCounts> ramp_trajectory(const Plan& plan, int planned_ste
   return out;
 }
 
-// The BH8-280's fingers are not backdrivable (worm drives, fact sheet 1.2): a finger stopped on
-// the object keeps its place against loads well above its squeeze. Modelled as a stiff hold:
-// each finger's target goes where the puck's PD asks for exactly the squeeze it applies now, and
-// its torque ceiling is raised to hold_torque_nm, which the object's loads do not reach. From
-// here on the squeeze follows the position targets (the planner's steps, the readjustments).
-void hold_grasp(SimHand& hand, Scene& scene, double hold_torque_nm, core::MotorCounts& target) {
-  const core::MotorCounts measured = hand.positions();
-  const double stiffness = scene.hand().config().drive.stiffness_nm_per_rad;
-  for (int f = 1; f <= core::kFingerCount; ++f) {
-    const auto i = static_cast<std::size_t>(f - 1);
-    const double squeeze_nm = std::abs(scene.hand().proximal_drive_torque_nm(f));
-    target[i] = measured[i] + kin::proximal_counts(squeeze_nm / stiffness);
-    hand.set_torque_limit(f, hold_torque_nm);
-  }
-  hand.command_positions(target);
-}
-
 std::vector<std::string> override_texts(const TrialRequest& r) {
   std::vector<std::string> out;
   out.reserve(r.overrides.size());
@@ -177,6 +160,8 @@ TrialResult run_trial(const TrialRequest& request) {
   hand_config.drive.breakaway_torque_nm = s.hand.breakaway_torque_nm;
   hand_config.drive.max_torque_limit_nm = s.hand.max_torque_nm;
   hand_config.drive.stiffness_nm_per_rad = s.hand.stiffness_nm_per_rad;
+  hand_config.drive.worm_holding_torque_nm = s.hand.worm_holding_torque_nm;
+  hand_config.drive.integral_time_s = s.hand.integral_time_s;
   hand_config.drive.torque_units_per_nm = s.hand.torque_units_per_nm;
   hand_config.mount = Eigen::Isometry3d::Identity();
   hand_config.mount.linear() = presentation_rotation(s.hand.presentation);
@@ -214,15 +199,14 @@ TrialResult run_trial(const TrialRequest& request) {
   SimClock clock(scene);
   TrialRecorder recorder(scene, hand, request.record_series, s.task.tactile_rate_hz);
 
-  // 1. Pre-shape the spread with the fingers open, then close past the nominal touch so the
-  //    torque-limited fingers squeeze with their limit.
+  // 1. Pre-shape the spread with the fingers open, then close as a BH8-280 does (towards CT): each
+  //    finger stalls on the object at its torque limit, wherever the object settles.
   core::MotorCounts target{0, 0, 0, touch[3]};
   recorder.set_phase("close");
   hand.command_positions(target);
   clock.sleep_until(scene.time_s() + 0.4);
-  const auto overshoot = static_cast<std::int32_t>(s.grasp.close_overshoot_counts);
   for (int f = 0; f < core::kFingerCount; ++f)
-    target[static_cast<std::size_t>(f)] = touch[static_cast<std::size_t>(f)] + overshoot;
+    target[static_cast<std::size_t>(f)] = kin::kCloseTargetCounts;
   hand.command_positions(target);
   clock.sleep_until(scene.time_s() + s.grasp.close_time_s + s.grasp.settle_time_s);
 
@@ -236,12 +220,20 @@ TrialResult run_trial(const TrialRequest& request) {
   const double lifted_z = scene.object_pose().translation().z();
   // An object that did not follow the hand up (left on the table) was never held.
   const bool left_behind = lifted_z - start_z < 0.5 * s.lift.height_m;
-  if (s.grasp.hold_torque_nm > 0.0) {
-    hold_grasp(hand, scene, s.grasp.hold_torque_nm, target);
-    // Let the fingers settle on the hold's targets, so that the policy's first frame (its
-    // reference for pressure changes) shows the held grasp, not the one before it.
-    clock.sleep_until(scene.time_s() + kHoldSettleS);
+  // The host reads where the fingers stalled and streams the plan from there, each finger's
+  // target close_overshoot_counts past its contact, so that the saturated pucks keep squeezing
+  // with their limits (grasp-physics.md section 1.4, step 5) and the planner's errors eat into
+  // that margin.
+  const core::MotorCounts stalled = hand.positions();
+  const auto overshoot = static_cast<std::int32_t>(s.grasp.overshoot_counts(s.hand));
+  for (int f = 0; f < core::kFingerCount; ++f) {
+    const auto i = static_cast<std::size_t>(f);
+    target[i] = std::min(stalled[i] + overshoot, kin::kCloseTargetCounts);
   }
+  hand.command_positions(target);
+  // Let the fingers settle on the new targets, so that the policy's first frame (its reference
+  // for pressure changes) shows the grasp the task starts from.
+  clock.sleep_until(scene.time_s() + kRetargetSettleS);
 
   // 3. Plan from the grasp as it is: the commanded counts and the object's measured pose.
   Grasp grasp;
@@ -253,14 +245,20 @@ TrialResult run_trial(const TrialRequest& request) {
   // lies, would rightly find no grasp): the trial is a drop, with no task.
   const bool held_after_lift = !left_behind && scene.any_finger_touching();
   const auto plan_start = std::chrono::steady_clock::now();
-  const Plan plan = held_after_lift
-                        ? plan_path(s.object, grasp, setup.path, planner_options, s.planner_errors)
-                        : Plan{{PlanWaypoint{grasp.counts, grasp.object_pose, {}, {}}},
-                               0,
-                               true,
-                               "not planned: the object was not lifted",
-                               0,
-                               0.0};
+  const auto unplanned = [&grasp](const std::string& why) {
+    return Plan{{PlanWaypoint{grasp.counts, grasp.object_pose, {}, {}}}, 0, true, why, 0, 0.0};
+  };
+  Plan plan = unplanned("not planned: the object was not lifted");
+  if (held_after_lift) {
+    try {
+      plan = plan_path(s.object, grasp, setup.path, planner_options, s.planner_errors);
+    } catch (const PlanError& e) {
+      // The grasp itself is infeasible for the planner (a finger cannot touch the object where
+      // it now lies): nothing to execute, the hand holds the grasp as it is.
+      if (e.step() != 0) throw;
+      plan = unplanned(std::string("not planned: ") + e.what());
+    }
+  }
   planner_wall_s +=
       std::chrono::duration<double>(std::chrono::steady_clock::now() - plan_start).count();
   const int planned_steps = std::max(1, plan.planned_steps);

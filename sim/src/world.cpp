@@ -71,6 +71,7 @@ World::World(const PhysicsConfig& config) : config_(config), dt_s_(0.0) {
   si.m_frictionERP = config_.friction_erp;
   // As PyBullet: no batching of constraint islands, which made multibody grasps slip.
   si.m_minimumSolverBatchSize = 0;
+  if (config_.articulated_warmstarting) si.m_solverMode |= SOLVER_USE_ARTICULATED_WARMSTARTING;
 }
 
 World::~World() = default;

@@ -21,11 +21,15 @@ void close_hand(Scene& scene, double torque_nm, double until_s = 1.5) {
   scene.step_until(until_s);
 }
 
+// With a back-drivable drive (no worm lock), so that F3's contact moment is its motor's torque
+// alone; the worm's part is tested below.
 TEST(PhysicsGrasp, BlockedFingerSqueezesWithItsTorqueLimit) {
   double previous_total = 0.0;
   double first_ratio = 0.0;
   for (double tau : {0.2, 0.4, 0.8}) {
-    Scene scene(tin_scene(0.5));
+    SceneConfig config = tin_scene(0.5);
+    config.hand.drive.worm_holding_torque_nm = 0.0;
+    Scene scene(config);
     close_hand(scene, tau);
     for (int f = 1; f <= core::kFingerCount; ++f) {
       ASSERT_TRUE(scene.finger_touching(f)) << "finger " << f << " tau " << tau;
@@ -110,6 +114,61 @@ TEST(PhysicsGrasp, TorqueSwitchLetsTheDistalWrapAfterBreakaway) {
     } else {
       EXPECT_NEAR(q.distal_rad[2], q.proximal_rad[2] / 3.0, 2e-3) << "coupled at 1/3";
     }
+  }
+}
+
+// The puck is a PID clamped at MT: with the finger stalled on the object, a raise of the limit is
+// a raise of the squeeze, one for one, and no motion (PAPER:80).
+TEST(PhysicsDrive, RaisingTheLimitOfAStalledFingerRaisesItsSqueezeNotItsAngle) {
+  Scene scene(tin_scene(0.5));
+  close_hand(scene, 0.3);
+  const core::kinematics::JointAngles q_before = scene.hand().joint_angles();
+  const double total_before = scenes::total_hand_normal_force(scene);
+  for (int f = 1; f <= core::kFingerCount; ++f) scene.hand().set_torque_limit(f, 0.5);
+  scene.step_until(scene.time_s() + 0.3);
+  for (int f = 1; f <= core::kFingerCount; ++f) {
+    const auto i = static_cast<std::size_t>(f - 1);
+    EXPECT_NEAR(scene.hand().proximal_drive_torque_nm(f), 0.5, 1e-6) << "finger " << f;
+    EXPECT_NEAR(scene.hand().joint_angles().proximal_rad[i], q_before.proximal_rad[i], 0.01)
+        << "pressure, not motion: finger " << f;
+  }
+  // The same contacts, so the squeeze scales with the torque.
+  EXPECT_NEAR(scenes::total_hand_normal_force(scene) / total_before, 0.5 / 0.3, 0.1 * 0.5 / 0.3);
+}
+
+// A finger stalled less than limit / stiffness short of its target still squeezes with its limit:
+// the PID's integral winds up until the output is clamped.
+TEST(PhysicsDrive, AFingerStalledJustShortOfItsTargetWindsUpToItsLimit) {
+  Scene scene(tin_scene(0.5));
+  close_hand(scene, 0.4);
+  core::MotorCounts target = scene.hand().motor_counts();
+  for (int f = 0; f < core::kFingerCount; ++f) target[static_cast<std::size_t>(f)] += 100;
+  scene.hand().command_counts(target);
+  scene.step_until(scene.time_s() + 0.5);
+  const double p_only_nm =
+      scene.hand().config().drive.stiffness_nm_per_rad * core::kinematics::proximal_rad(100);
+  ASSERT_LT(p_only_nm, 0.4) << "100 counts must be inside the proportional band";
+  for (int f = 1; f <= core::kFingerCount; ++f)
+    EXPECT_NEAR(scene.hand().proximal_drive_torque_nm(f), 0.4, 1e-6) << "finger " << f;
+}
+
+// The worm drive is not back-drivable: F3 closed with a light limit is not pushed open by F1 and
+// F2 squeezing 8x harder, while a back-drivable drive (worm_holding_torque_nm = 0) gives way.
+TEST(PhysicsDrive, TheWormHoldsAFingerAgainstLoadsAboveItsLimit) {
+  for (double holding_nm : {10.0, 0.0}) {
+    SceneConfig config = tin_scene(0.5);
+    config.hand.drive.worm_holding_torque_nm = holding_nm;
+    Scene scene(config);
+    close_hand(scene, 0.1);
+    const double q3 = scene.hand().joint_angles().proximal_rad[2];
+    scene.hand().set_torque_limit(1, 0.8);
+    scene.hand().set_torque_limit(2, 0.8);
+    scene.step_until(scene.time_s() + 1.0);
+    const double opened = q3 - scene.hand().joint_angles().proximal_rad[2];
+    if (holding_nm > 0.0)
+      EXPECT_LT(opened, 0.002) << "the worm must hold F3";
+    else
+      EXPECT_GT(opened, 0.02) << "a back-drivable F3 gives way";
   }
 }
 

@@ -107,11 +107,12 @@ TEST(SimHand, SamplesTactileFramesAtTheSensorRateWithGraspPressure) {
   const std::size_t f3_inner = hand.tactile_layout().find_pad("F3-inner");
   ASSERT_LT(f3_inner, hand.tactile_layout().pads().size());
   EXPECT_DOUBLE_EQ(hand.pad_link_forces_n()[f3_inner], scene.contacts().proximal_object_n[2]);
-  // A torque increment raises the squeeze of that finger.
-  const double before = scene.finger_normal_force_n(3);
-  hand.increment_torque(3, 0.2);
+  // A torque increment raises the squeeze of that finger (F1: stalled at its limit, while F3,
+  // opposing F1 and F2, is held by its worm at more than its own limit).
+  const double before = scene.finger_normal_force_n(1);
+  hand.increment_torque(1, 0.2);
   clock.sleep_until(1.5);
-  EXPECT_GT(scene.finger_normal_force_n(3), before * 1.2);
+  EXPECT_GT(scene.finger_normal_force_n(1), before * 1.2);
   // make_safe keeps the targets (the grasp is held, not released).
   const core::MotorCounts targets = scene.hand().commanded_counts();
   hand.make_safe();

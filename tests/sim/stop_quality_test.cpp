@@ -3,9 +3,9 @@
 //
 // The stops are provoked at the first check with `paper` and no readjustments allowed: a safety
 // (or change) threshold the grasp cannot meet. The counterfactual (paper-no-stops, still without
-// readjustments) then runs the path open-loop: the tin's 5 mm translation along the palm's -y
-// drops it, a 1 degree rotation keeps it (slip about 0.5 mm measured; 3 degrees dropped it
-// once the default scenario held the grasp stiffly after the lift).
+// readjustments) then runs the path open-loop: a planner whose every step opens the fingers by
+// 600 counts more (12 000 over 20 steps, twice the 6 000-count squeeze margin) drops the tin, a
+// 1 degree rotation keeps it.
 #include <gtest/gtest.h>
 
 #include "fingerbench/sim/stop_quality.hpp"
@@ -38,7 +38,8 @@ const Overrides kUnreachableSafety = {
 const Overrides kTinyChange = {{"thresholds.F1.change_kpa", "0.1"},
                                {"thresholds.F2.change_kpa", "0.1"},
                                {"thresholds.F3.change_kpa", "0.1"}};
-const Overrides kDroppingPath = {{"path.translate_m", "[0, -0.005, 0]"}};
+const Overrides kDroppingPath = {{"path.translate_m", "[0, -0.005, 0]"},
+                                 {"planner.bias_counts", "-600"}};
 const Overrides kGentlePath = {{"path.rotate_deg", "1"}};
 
 TEST(StopQuality, CounterfactualIsIdenticalUpToTheStop) {

@@ -81,7 +81,7 @@ TEST(TrialTest, AnObjectTheHandDoesNotLiftIsDroppedWithoutATask) {
   // Fingers closed with almost no torque leave the tin standing on the table.
   TrialRequest r;
   r.scenario = "paper-cylinder";
-  r.overrides = {{"hand.grasp_torque_nm", "0.001"}, {"grasp.hold_torque_nm", "0"}};
+  r.overrides = {{"hand.grasp_torque_nm", "0.001"}};
   const fb::sim::TrialResult result = fb::sim::run_trial(r);
   EXPECT_EQ(result.outcome, fb::sim::TrialOutcome::Dropped);
   EXPECT_EQ(result.params["plan"]["waypoints_executed"], 0);

@@ -36,11 +36,12 @@ TEST(PhysicsChecks, GraspableFailsOnAFrictionlessObject) {
   EXPECT_TRUE(any_failure_mentions(r, "tin:")) << r.measured_text;
 }
 
-// A close target only 1500 counts past the touch (0.4 N*m of position error at the puck's
-// stiffness): a blocked finger cannot push with a limit of several N*m, so the grip stops
+// A P loop (no integral) whose targets are only 100 counts past the stalled fingers (0.25 N*m of
+// error at the puck's gain): a blocked finger cannot push with its limit, so the grip stops
 // following the limit (or, this weak, the tin is not even lifted).
 TEST(PhysicsChecks, GripMonotoneFailsWhenTheDriveDoesNotReachItsLimit) {
-  const CheckResult r = run_tiny("grip-monotone", {{"grasp.close_overshoot_counts", "1500"}});
+  const CheckResult r = run_tiny(
+      "grip-monotone", {{"grasp.close_overshoot_counts", "100"}, {"hand.integral_time_s", "0"}});
   EXPECT_TRUE(r.error.empty()) << r.error;
   EXPECT_FALSE(r.passed);
   EXPECT_TRUE(any_failure_mentions(r, "against a limit of") ||

@@ -43,7 +43,7 @@ CheckResult check_graspable(const CheckContext& ctx) {
   const auto probes = parallel_map<HoldProbe>(ctx.jobs, objects.size(), [&](std::size_t i) {
     Overrides o = default_presentation(objects[i]);
     o.emplace_back("object.friction", fmt(kMu, 2));
-    HoldProbe p = hold_probe("default", o, ctx, hold_s, /*torque_limited=*/false);
+    HoldProbe p = hold_probe("default", o, ctx, hold_s);
     ctx.say(objects[i] + ": " + (verdict(p).empty() ? "held" : verdict(p)));
     return p;
   });

@@ -228,8 +228,6 @@ learned_scaling::LearnedCase learn_case(const std::string& object, const LoadCon
     const double max_nm = catalogue.hand.max_torque_nm;
     const double grasp_nm = std::min(catalogue.hand.grasp_torque_nm * load_factor, max_nm);
     own.emplace_back("hand.grasp_torque_nm", fmt(grasp_nm, 6));
-    own.emplace_back("grasp.hold_torque_nm",
-                     fmt(std::min(catalogue.grasp.hold_torque_nm * load_factor, max_nm), 6));
     own.emplace_back("thresholds.torque_increment_nm",
                      fmt(catalogue.thresholds.torque_increment_nm * load_factor, 6));
 

@@ -81,7 +81,7 @@ double pad_object_mu(double object_friction) {
 }
 
 HoldProbe hold_probe(const std::string& scenario, const Overrides& own, const CheckContext& context,
-                     double hold_s, bool torque_limited) {
+                     double hold_s) {
   HoldProbe probe;
   {
     // The goal side: what the catalogue and the check's own settings say, without `extra`.
@@ -89,10 +89,7 @@ HoldProbe hold_probe(const std::string& scenario, const Overrides& own, const Ch
     probe.total_mass_kg = s.object.total_mass_kg();
     probe.mu = pad_object_mu(s.object.friction);
   }
-  Overrides overrides = own;
-  // Torque-limited fingers: no position hold after the lift, so each squeezes with its limit.
-  if (torque_limited) overrides.emplace_back("grasp.hold_torque_nm", "0");
-  sim::TrialRequest request = make_request(scenario, overrides, context);
+  sim::TrialRequest request = make_request(scenario, own, context);
   request.task_driver = [&probe, hold_s](sim::TaskPhase& phase) {
     sim::Scene& scene = phase.scene;
     const double lift_dz = scene.hand().wrist_offset_m().z();

@@ -85,9 +85,8 @@ struct HoldProbe {
   double total_mass_kg = 0.0;
   double mu = 0.0;  // the object's friction as the trial ran it (catalogue x overrides)
 };
-// torque_limited = false keeps the scenario's own grasp (its position hold after the lift).
 HoldProbe hold_probe(const std::string& scenario, const Overrides& own, const CheckContext& context,
-                     double hold_s, bool torque_limited = true);
+                     double hold_s);
 
 // The friction coefficient Bullet uses between the pads and an object of friction `mu` (its
 // product rule with the pads' own coefficient, sim::FingerDriveConfig::link_friction).

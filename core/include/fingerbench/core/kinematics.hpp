@@ -29,6 +29,9 @@ inline constexpr double kSpreadRatio = 17.5;           // motor : spread
 inline constexpr double kProximalMaxRad = 2.44346;     // 140 deg = 199 111 counts
 inline constexpr double kDistalMaxRad = 0.837758;      // 48 deg
 inline constexpr double kSpreadMaxRad = 3.14159265358979323846;
+// CT, the pucks' close target: 195 000 counts, 137 deg (barrett-hand.md 1.3). A close command
+// drives the fingers towards it; a finger blocked by the object stalls there at its torque limit.
+inline constexpr std::int32_t kCloseTargetCounts = 195000;
 
 double proximal_rad(std::int32_t counts);
 std::int32_t proximal_counts(double rad);  // rounded to the nearest count

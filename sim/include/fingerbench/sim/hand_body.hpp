@@ -33,6 +33,7 @@ class btCollisionShape;
 class btMultiBody;
 class btMultiBodyConstraint;
 class btMultiBodyGearConstraint;
+class btMultiBodyJointLimitConstraint;
 class btMultiBodyJointMotor;
 class btMultiBodyLinkCollider;
 
@@ -109,11 +110,18 @@ class HandBody {
   static int knuckle_link(int finger);  // -1 for F3
 
  private:
+  // The worm's static friction (hand_config.hpp): which way it holds the proximal joint.
+  enum class WormHold : std::uint8_t { AgainstOpening, AgainstClosing, Released };
   struct FingerState {
     bool broken_away = false;
     double over_breakaway_s = 0.0;
     double torque_limit_nm = 0.0;          // as asked for (clamped to the ceiling)
     double applied_torque_limit_nm = 0.0;  // in the puck's units
+    double integral_rad_s = 0.0;           // the puck PID's integral of the proximal error
+    double explicit_torque_nm = 0.0;       // applied as a joint torque in the last step
+    double filtered_speed_rad_s = 0.0;     // proximal joint speed, low-passed (stall detection)
+    WormHold worm_hold = WormHold::Released;
+    double worm_lock_rad = 0.0;  // the angle the worm holds the proximal at
   };
   double in_puck_units(double torque_nm) const;
   struct WristProfile {
@@ -127,6 +135,14 @@ class HandBody {
   void build(World& world);
   void add_collider(World& world, int link, btCollisionShape* shape, bool touches);
   void drive_finger(int finger, double dt_s);
+  void hold_worm(std::size_t k, WormHold hold, double q2, double dt_s);
+  // The puck PID at the proximal joint: output clamped at the finger's limit (N*m, closing > 0).
+  struct PidOutput {
+    double torque_nm;
+    bool saturated;
+  };
+  PidOutput pid(FingerState& f, double error, double dt_s);
+  void drive_proximal(int finger, FingerState& f, double error, double dt_s);
   void drive_wrist(double dt_s);
 
   World& world_;
@@ -140,6 +156,7 @@ class HandBody {
   std::array<btMultiBodyJointMotor*, core::kFingerCount> proximal_motor_{};
   std::array<btMultiBodyJointMotor*, core::kFingerCount> distal_motor_{};
   std::array<btMultiBodyGearConstraint*, core::kFingerCount> coupling_{};
+  std::array<btMultiBodyJointLimitConstraint*, core::kFingerCount> worm_lock_{};
   std::array<Eigen::Vector3d, 11> com_offset_{};  // link COM in its kinematic frame
   Eigen::Isometry3d tip_in_distal_ = Eigen::Isometry3d::Identity();
   core::MotorCounts target_counts_{};

@@ -19,14 +19,30 @@ struct HandMassConfig {
   double wrist_link_kg = 0.5;
 };
 
-// The puck in position mode, as seen at the joints. A PD on the joint angle whose torque saturates
-// at the torque limit: at a stalled finger the motor applies min(limit, stiffness * error), so a
-// target well past the contact squeezes with exactly the torque limit (FS 1.7; notes "grasp force
-// knob"). Implemented with btMultiBodyJointMotor velocity rows (implicit, stable at 240 Hz): target
-// velocity = clamp(speed_gain * error, +-max_speed), max impulse = torque * dt.
+// The puck in position mode (MODE 3), as seen at the joints: a PID on counts whose output is
+// clamped at the torque limit MT (grasp-physics.md section 2). At a stalled finger the motor
+// applies min(limit, stiffness * error), so a target past the contact by more than limit /
+// stiffness squeezes with exactly the limit, and raising the limit raises the squeeze one for one
+// (the paper's "pressure, not motion", PAPER:80). Implemented with btMultiBodyJointMotor velocity
+// rows (implicit, stable at 240 Hz): target velocity = clamp(speed_gain * error, +-max_speed), max
+// impulse = torque * dt.
+//
+// The worm drive does not back-drive (single-start worms, FS 1.2; OWD runs the fingers with
+// HOLD = 0 "because they're not backdrivable"): a load on the link cannot turn the motor. Modelled
+// as what it is, static friction in the drive that resists only motion the motor is not driving:
+// while the puck pushes a finger closed (error >= 0) the proximal joint cannot be pushed open, and
+// while it drives it open the joint cannot be pushed closed, up to worm_holding_torque_nm. The
+// motor's own torque is unchanged by it, so a blocked finger squeezes with its limit.
 struct FingerDriveConfig {
   double default_torque_limit_nm = 0.5;  // at the proximal joint (estimate, notes use 0.4-1.2)
-  double max_torque_limit_nm = 5.0;      // ceiling of set_torque_limit (estimate)
+  // One drive ceiling for every scenario: the largest torque limit the drive can apply at a
+  // proximal joint. From the fact sheet (1.7): the fingertip torque sensor's +-1 N*m is "about
+  // 2 kg (~20 N) at 5 cm", Barrett's only force figure; 20 N at the fingertip, 0.12 m from the
+  // proximal axis (a2 + a3 of core::kinematics), is 2.4 N*m (MT 384 units), close to the 2.5 N*m
+  // GraspIt's BH8-280 model uses for F1/F2 (grasp-physics.md section 2). Uncertain by about +-40 %:
+  // no official fingertip force is published (15-20 N are quoted), the lever shrinks as the
+  // contact moves inwards, and the worm's efficiency (folded in here) is not documented.
+  double max_torque_limit_nm = 2.4;
   // The puck takes its torque limit (MT) as an integer: libbarrett sends N*m * IPNM / 125 at a
   // finger's proximal joint, IPNM = 20000 on hand pucks (reference 1.4), so 160 units per N*m
   // (6.25 mN*m steps). The drive applies the limit rounded to these units, as a real puck does,
@@ -34,10 +50,20 @@ struct FingerDriveConfig {
   // on both sides alike. 0 = continuous. The IPNM of a given hand is read at start-up (hw);
   // 20000 is the documented default, not measured on a real hand.
   double torque_units_per_nm = 160.0;
-  // Position-loop stiffness of the puck PID mapped to the proximal joint (estimate): 0.5 N*m at
-  // 25 mrad (1.4 deg, ~2000 counts) of error. Below saturation the squeeze is stiffness * error,
-  // so contact force decays smoothly as a planner's targets drift out of the object.
-  double stiffness_nm_per_rad = 20.0;
+  // Proportional gain of the puck PID mapped to the proximal joint (estimate: the firmware's KP
+  // scaling is not public). Barrett says the PID "tries to reach [the target] instantly" (BW), so
+  // it saturates at small errors: 200 N*m/rad reaches the ceiling at 12 mrad (~980 counts) and
+  // a 0.35 N*m grasp at 140 counts, far inside the grasp's close overshoot.
+  double stiffness_nm_per_rad = 200.0;
+  // Integral time of the PID (estimate; pucks have a KI, its scaling is not public). The
+  // integral makes a finger stalled short of its target by less than limit / stiffness still
+  // squeeze with its limit (as a grasp does when the object shifted while the fingers closed),
+  // and is frozen while the output is clamped. 0 = a P loop.
+  double integral_time_s = 0.05;
+  // Static friction of the worm against back-driving (estimate: a self-locking worm holds loads
+  // well beyond the motor's; 10 N*m is four times the ceiling and far above any grasp's load).
+  // 0 = a back-drivable drive (for tests that need one).
+  double worm_holding_torque_nm = 10.0;
   double speed_gain_per_s = 20.0;  // error (rad) -> target velocity (rad/s)
   double max_speed_rad_s = 2.0;    // ~140 deg in 1.2 s, the BH8-280's closing time (estimate)
   // TorqueSwitch (FS 1.2): the proximal link is blocked (in contact) and the drive torque exceeds

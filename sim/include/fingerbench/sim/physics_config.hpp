@@ -18,6 +18,10 @@ struct PhysicsConfig {
   // Contact ERP (si.m_erp2) and friction ERP: Bullet defaults, which the notes found adequate.
   double contact_erp = 0.2;
   double friction_erp = 0.2;
+  // Start each step's multibody rows from the last step's impulses (Bullet's
+  // SOLVER_USE_ARTICULATED_WARMSTARTING, factor 0.85). Off: it also warm-starts motor rows past
+  // a bound that changed since (a row set to 0 N*m still pushed with the last step's torque).
+  bool articulated_warmstarting = false;
   Eigen::Vector3d gravity_mps2{0.0, 0.0, -9.81};
   double dt_s() const { return 1.0 / rate_hz; }
 };

@@ -16,6 +16,7 @@
 #include "fingerbench/core/baseline_policies.hpp"
 #include "fingerbench/core/thresholds.hpp"
 #include "fingerbench/objects/object_spec.hpp"
+#include "fingerbench/sim/hand_config.hpp"
 #include "fingerbench/sim/physics_config.hpp"
 #include "fingerbench/sim/planner.hpp"
 #include "fingerbench/sim/sensor_model.hpp"
@@ -36,11 +37,15 @@ Eigen::Matrix3d presentation_rotation(Presentation p);
 struct HandSetup {
   LayoutChoice layout = LayoutChoice::Pps;
   Presentation presentation = Presentation::Side;
-  std::optional<double> spread_rad;    // default: the planner's default for the object
-  double grasp_torque_nm = 0.35;       // torque limit of every finger while closing and lifting
-  double breakaway_torque_nm = 1.5;    // TorqueSwitch threshold at the proximal joint
-  double max_torque_nm = 2.5;          // ceiling of any torque limit (the puck's MT saturation)
-  double stiffness_nm_per_rad = 20.0;  // puck position-loop stiffness at the proximal joint
+  std::optional<double> spread_rad;  // default: the planner's default for the object
+  double grasp_torque_nm = 0.35;     // torque limit of every finger while closing and lifting
+  double breakaway_torque_nm = 1.5;  // TorqueSwitch threshold at the proximal joint
+  // The drive's ceiling, one for every scenario (hand_config.hpp says where it comes from).
+  double max_torque_nm = FingerDriveConfig{}.max_torque_limit_nm;
+  double stiffness_nm_per_rad = FingerDriveConfig{}.stiffness_nm_per_rad;  // puck PID gain
+  // The worm's static friction against back-driving (hand_config.hpp); 0 = back-drivable.
+  double worm_holding_torque_nm = FingerDriveConfig{}.worm_holding_torque_nm;
+  double integral_time_s = FingerDriveConfig{}.integral_time_s;  // puck PID; 0 = a P loop
   double torque_units_per_nm = 160.0;  // the puck's MT units per N*m (IPNM/125); 0 = continuous
 };
 
@@ -48,11 +53,11 @@ struct GraspSetup {
   std::optional<Eigen::Vector3d> object_in_palm_m;  // default: the planner's default pose
   double close_time_s = 1.5;                        // fingers close on the object
   double settle_time_s = 0.3;                       // before the lift, pressures settle
-  double close_overshoot_counts = 6000;  // close target beyond the nominal touch (squeezes)
-  // > 0: after the lift each finger holds its position (the worm drive is not backdrivable):
-  // its target is set where the puck's PD asks for exactly its present squeeze, under this torque
-  // ceiling. 0: the fingers stay torque-saturated at grasp_torque_nm (backdrivable).
-  double hold_torque_nm = 0.0;
+  // After the lift each finger is retargeted this far past where it stalled (the squeeze margin).
+  // Default: the drive's proportional band at its ceiling (max_torque_nm / stiffness, ~980 counts),
+  // so a blocked finger saturates at any limit without waiting for the PID's integral.
+  std::optional<double> close_overshoot_counts;
+  double overshoot_counts(const HandSetup& hand) const;
 };
 
 struct LiftSetup {
