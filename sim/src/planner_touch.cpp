@@ -72,7 +72,8 @@ std::int32_t solve_touch(const ContactScene& scene, int finger, const core::Moto
     if (closing && at == max_counts) {
       throw PlanError(step, finger,
                       "planner: at " + step_name(step) + ", finger F" + std::to_string(finger) +
-                          " cannot reach the object's surface within its joint range: fully "
+                          " cannot reach the object's surface within its joint range (joint "
+                          "limit): fully "
                           "closed (" +
                           std::to_string(max_counts) + " counts) it is still " + mm(f_at) +
                           " short of the target");
@@ -80,7 +81,8 @@ std::int32_t solve_touch(const ContactScene& scene, int finger, const core::Moto
     if (!closing && at == 0) {
       throw PlanError(step, finger,
                       "planner: at " + step_name(step) + ", finger F" + std::to_string(finger) +
-                          " cannot clear the object's surface within its joint range: fully "
+                          " cannot clear the object's surface within its joint range (joint "
+                          "limit): fully "
                           "open (0 counts) it still penetrates " +
                           mm(-f_at - target_m) + " into the object");
     }
