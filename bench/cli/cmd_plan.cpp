@@ -147,7 +147,9 @@ int run_plan(int argc, char** argv) {
   parser.option("--size-error", "F", "error model: planner believes the object is 1+F its size",
                 std::string("0"));
   parser.option("--seed", "N", "seed of the error model's noise", std::string("0"));
-  parser.flag("--truncate", "stop the trajectory before an unreachable step instead of failing");
+  parser.flag("--truncate",
+              "stop the trajectory before an infeasible step (joint limit, contact off its link, "
+              "no rolling solution) instead of failing");
   parser.option("--out", "FILE", "trajectory CSV to write", Required::Yes);
   parser.option("--contacts", "FILE",
                 "also write the solved object pose and each finger's rolling contact per "

@@ -213,7 +213,7 @@ core::MotorCounts nominal_grasp(const objects::ObjectSpec& object,
                                 const Eigen::Isometry3d& object_pose, double spread_rad,
                                 const PlannerOptions& options = {});
 
-// Plans `path` from `grasp`. Throws PlanError (or truncates, per options) on an unreachable step,
+// Plans `path` from `grasp`. Throws PlanError (or truncates, per options) on an infeasible step,
 // std::invalid_argument on an invalid path, error model or options.
 Plan plan_path(const objects::ObjectSpec& object, const Grasp& grasp, const ObjectPath& path,
                const PlannerOptions& options = {}, const PlannerErrorModel& errors = {});
