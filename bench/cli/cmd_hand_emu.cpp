@@ -117,10 +117,9 @@ void write_task_files(const std::filesystem::path& dir, const sim::TaskPhase& ph
   char text[400];
   std::snprintf(text, sizeof text,
                 "--trajectory %s --thresholds %s --policy %s --torque %.6g --torque-ceiling %.6g "
-                "--stiffness %.6g --timeout %.6g --safe idle\n",
+                "--timeout %.6g --safe idle\n",
                 (dir / "trajectory.csv").c_str(), (dir / "thresholds.yaml").c_str(), policy.c_str(),
-                phase.hand.torque_limit(1), drive.max_torque_limit_nm, drive.stiffness_nm_per_rad,
-                phase.config.timeout_s);
+                phase.hand.torque_limit(1), drive.max_torque_limit_nm, phase.config.timeout_s);
   io::write_text_file_atomically(dir / "host-options", text);
 }
 

@@ -181,9 +181,6 @@ int hw_run(int argc, char** argv) {
   p.option("--torque-ceiling", "NM",
            "the drive's ceiling: readjustments are clipped there; a request above it faults",
            std::to_string(hw::BarrettHandConfig{}.torque_ceiling_nm));
-  p.option("--stiffness", "NM_PER_RAD",
-           "position-loop stiffness: a torque increment d also moves the target by d/stiffness",
-           std::to_string(hw::BarrettHandConfig{}.position_stiffness_nm_per_rad));
   const Args args = p.parse(argc, argv);
   hw::restore_default_stop_signals();
   const core::Thresholds thresholds = io::read_thresholds_file(args.get("--thresholds"));
@@ -198,7 +195,6 @@ int hw_run(int argc, char** argv) {
   // As in simulation: the task loop clips readjustments at the ceiling, so the hand never gets
   // a request it must refuse (a request above it from elsewhere still faults the hand).
   task.max_torque_nm = config.torque_ceiling_nm;
-  config.position_stiffness_nm_per_rad = positive(args, "--stiffness");
   BusSetup setup(args, 0.0);
   hw::BarrettHand hand(setup.bus(), config);
   hw::StopSignalGuard guard;  // before start(): a Ctrl-C during the start-up is not lost

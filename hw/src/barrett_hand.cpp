@@ -52,21 +52,8 @@ void BarrettHand::send_frame(const CanFrame& f) {
 void BarrettHand::command_positions(const core::MotorCounts& target) {
   last_target_ = target;
   has_target_ = true;
-  for (std::size_t m = 0; m < target.size(); ++m) {
-    const double offset = m < squeeze_offset_counts_.size() ? squeeze_offset_counts_[m] : 0.0;
-    const auto with_offset = target[m] + static_cast<std::int32_t>(std::lround(offset));
-    pending_p_[m] = std::clamp(with_offset, config_.command_min[m], config_.command_max[m]);
-  }
-}
-
-void BarrettHand::increment_torque(int finger, double delta_nm) {
-  set_torque_limit(finger, torque_limit(finger) + delta_nm);
-  if (!(config_.position_stiffness_nm_per_rad > 0.0) || !std::isfinite(delta_nm)) return;
-  const double counts_per_rad = static_cast<double>(core::kinematics::proximal_counts(1.0));
-  squeeze_offset_counts_[static_cast<std::size_t>(finger - 1)] +=
-      delta_nm / config_.position_stiffness_nm_per_rad * counts_per_rad;
-  // Before the first command the target is where the hand is (PID holds its present position).
-  command_positions(has_target_ ? last_target_ : positions_);
+  for (std::size_t m = 0; m < target.size(); ++m)
+    pending_p_[m] = std::clamp(target[m], config_.command_min[m], config_.command_max[m]);
 }
 
 void BarrettHand::set_torque_limit(int finger, double torque_nm) {

@@ -15,12 +15,11 @@ SimHand::SimHand(Scene& scene, const SimHandConfig& config)
       next_sample_s_(0.0),
       frame_(layout_.tactel_count()),
       pad_forces_(layout_.pads().size(), 0.0) {
-  last_command_ = scene.hand().commanded_counts();
   if (!std::isfinite(config.tactile_rate_hz) || config.tactile_rate_hz <= 0.0 ||
       config.tactile_rate_hz > 1.0 / scene.dt_s() + 1e-9) {
-    throw std::invalid_argument("SimHandConfig.tactile_rate_hz = " +
-                                std::to_string(config.tactile_rate_hz) +
-                                ": must be > 0 and at most the physics rate");
+    throw std::invalid_argument(
+        "SimHandConfig.tactile_rate_hz = " + std::to_string(config.tactile_rate_hz) +
+        ": must be > 0 and at most the physics rate");
   }
   period_s_ = 1.0 / config.tactile_rate_hz;
   last_counts_ = scene_.hand().motor_counts();
@@ -68,8 +67,7 @@ void SimHand::sample() {
   state.object_pose = scene_.object_pose();
   state.pad_link_normal_force_n = pad_forces_;
   model_.sample(state, scene_.time_s(), frame_.seq + 1, frame_);
-  tactile_wall_s_ +=
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  tactile_wall_s_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
 core::MotorCounts SimHand::positions() {
@@ -82,20 +80,7 @@ core::MotorCounts SimHand::positions() {
 }
 
 void SimHand::command_positions(const core::MotorCounts& target) {
-  last_command_ = target;
-  core::MotorCounts with_offsets = target;
-  for (std::size_t f = 0; f < core::kFingerCount; ++f)
-    with_offsets[f] += static_cast<std::int32_t>(std::lround(squeeze_offset_counts_[f]));
-  scene_.hand().command_counts(with_offsets);
-}
-
-void SimHand::increment_torque(int finger, double delta_nm) {
-  set_torque_limit(finger, torque_limit(finger) + delta_nm);
-  const double stiffness = scene_.hand().config().drive.stiffness_nm_per_rad;
-  const double counts_per_rad = static_cast<double>(core::kinematics::proximal_counts(1.0));
-  squeeze_offset_counts_.at(static_cast<std::size_t>(finger - 1)) +=
-      delta_nm / stiffness * counts_per_rad;
-  command_positions(last_command_);
+  scene_.hand().command_counts(target);
 }
 
 void SimHand::set_torque_limit(int finger, double torque_nm) {

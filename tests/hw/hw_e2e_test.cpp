@@ -32,15 +32,13 @@ struct HwTrial {
   core::TaskOutcome task;
 };
 
-// The host's settings for the emulated hand: the scenario's grasp torque and ceiling, the sim's
-// position-loop stiffness (so a torque increment means the same on both sides), idle at the end
-// (a worm drive keeps the grasp, as SimHand::make_safe does), generous waits for slow guests.
+// The host's settings for the emulated hand: the scenario's grasp torque and ceiling, idle at the
+// end (a worm drive keeps the grasp, as SimHand::make_safe does), generous waits for slow guests.
 BarrettHandConfig host_config(sim::TaskPhase& phase) {
   BarrettHandConfig c = testing::fast_config();
   const sim::FingerDriveConfig& drive = phase.scene.hand().config().drive;
   c.initial_torque_nm = phase.hand.torque_limit(1);
   c.torque_ceiling_nm = drive.max_torque_limit_nm;
-  c.position_stiffness_nm_per_rad = drive.stiffness_nm_per_rad;
   c.safe_action = SafeAction::Idle;
   c.property_timeout = std::chrono::microseconds(200000);
   c.read_timeout = std::chrono::microseconds(200000);

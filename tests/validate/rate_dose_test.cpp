@@ -216,10 +216,12 @@ TEST(RateStability, DrawsTheSmallestIdsOfEachPolicy) {
   EXPECT_EQ(drawn[3].id, "d");
 }
 
-// Three PGS iterations instead of 50: the contact solve no longer converges in a step, so how
-// well it converges per second of simulated time depends on the rate, and so does the outcome.
+// One PGS iteration instead of 50: the contact solve no longer converges in a step, so how well
+// it converges per second of simulated time depends on the rate, and so does the outcome. (Three
+// iterations were enough to show it under the old drive; the stalled drive's explicit torque no
+// longer depends on the solve, and the two tiny-scope trials then end alike.)
 TEST(RateStability, FailsWhenTheContactSolveDoesNotConverge) {
-  const CheckResult r = run_tiny("rate-stability", {{"physics.solver_iterations", "3"}});
+  const CheckResult r = run_tiny("rate-stability", {{"physics.solver_iterations", "1"}});
   EXPECT_TRUE(r.error.empty()) << r.error;
   EXPECT_FALSE(r.passed);
   EXPECT_LT(r.measured, 0.95) << r.measured_text;

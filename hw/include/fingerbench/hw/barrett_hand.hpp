@@ -55,12 +55,6 @@ struct BarrettHandConfig {
   double initial_torque_nm = 0.35;
   double torque_ceiling_nm = 2.5;  // a request above it is a TorqueOverLimit fault
   double safe_torque_nm = 0.2;
-  // Stiffness of the puck's position loop at the proximal joint, N*m/rad: a torque increment of
-  // delta also moves the finger's target into the object by delta / stiffness, so the squeeze of
-  // a blocked finger rises by delta whether or not its PID was saturated (as sim::SimHand does).
-  // Uncertain for the real pucks (it follows from KP and the gearing; not in the fact sheet):
-  // the default is the simulator's; calibrate on the hand.
-  double position_stiffness_nm_per_rad = 20.0;
   SafeAction safe_action = SafeAction::HoldPosition;
   // Plausible measured counts (outside: ValueOutOfRange) and the commandable range (clamped).
   core::MotorCounts min_counts{-5000, -5000, -5000, -2000};
@@ -128,9 +122,6 @@ class BarrettHand final : public core::Hand {
   void command_positions(const core::MotorCounts& target) override;
   void set_torque_limit(int finger, double torque_nm) override;
   double torque_limit(int finger) const override;
-  // Raises the torque limit by delta and offsets the finger's position target (this and every
-  // later command) by delta / position_stiffness_nm_per_rad, as sim::SimHand::increment_torque.
-  void increment_torque(int finger, double delta_nm) override;
   core::FaultStatus fault() const override { return watchdog_.fault(); }
   void make_safe() override;
 
@@ -167,7 +158,6 @@ class BarrettHand final : public core::Hand {
   std::array<std::optional<std::int32_t>, core::kMotorCount> pending_p_{};
   core::MotorCounts last_target_{};  // the trajectory's last target, before squeeze offsets
   bool has_target_ = false;
-  std::array<double, core::kFingerCount> squeeze_offset_counts_{};
   std::array<std::optional<std::int32_t>, core::kFingerCount> pending_mt_{};
   HandCounters counters_{};
   CycleTraffic traffic_{};

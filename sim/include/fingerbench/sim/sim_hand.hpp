@@ -40,11 +40,8 @@ class SimHand final : public core::Hand {
   // as a puck refuses an MT above its limit.
   void set_torque_limit(int finger, double torque_nm) override;
   double torque_limit(int finger) const override;
-  // A torque increment raises the squeeze of a blocked finger by exactly delta: the torque limit
-  // rises by delta and the finger's position target moves into the object by delta / stiffness,
-  // so the puck's PD asks for the extra torque whether or not it was saturated. The offset stays
-  // on every later position command (the readjusted finger keeps pressing harder).
-  void increment_torque(int finger, double delta_nm) override;
+  // increment_torque is core::Hand's: the limit rises by delta, and so does the squeeze of a
+  // finger whose drive is stalled at it (the puck's PID is clamped at MT, hand_config.hpp).
   core::FaultStatus fault() const override { return fault_; }
   // Keeps the current position targets and torque limits: the grasp is held as it is (commanding
   // the measured positions instead would release the squeeze and drop the object).
@@ -69,8 +66,6 @@ class SimHand final : public core::Hand {
   core::TactileFrame frame_;
   std::vector<double> pad_forces_;
   core::MotorCounts last_counts_{};
-  core::MotorCounts last_command_{};
-  std::array<double, core::kFingerCount> squeeze_offset_counts_{};
   core::FaultStatus fault_{};
   double tactile_wall_s_ = 0.0;
   std::size_t listener_id_ = 0;
