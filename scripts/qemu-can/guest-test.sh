@@ -118,16 +118,17 @@ echo "== 2. took $(since "$t0") s"
 
 t0=$(now)
 echo "== 3. the paper's policy: hw run against hand-emu vs the simulator's trial (the tin)"
-# A task whose simulated outcome is robust: the tin, squeezed harder (0.6 N*m), moved 3 mm
+# A task whose simulated outcome is robust: the tin, squeezed harder (0.6 N*m), moved 1 mm
 # over 45 frames with low thresholds completes with the object held, under FMA and non-FMA libm
-# alike (glibc picks its sin/atan2 by CPU feature; the guest's emulated CPU has no FMA, and the
-# paper scenarios' marginal endings, e.g. paper-cylinder at 60 frames, flip between them). A host
-# that does nothing cannot reproduce it: it must command every waypoint and readjust.
+# alike (glibc picks its sin/atan2 by CPU feature; the guest's emulated CPU has no FMA, and
+# marginal endings flip between them: with the PID drive, 3 mm ends on an F1 pressure change
+# with FMA and drops without). A host that does nothing cannot reproduce it: it must command every
+# waypoint.
 low_thresholds=""
 for f in F1 F2 F3; do
   low_thresholds="$low_thresholds --set thresholds.$f.readjust_kpa=3 --set thresholds.$f.safety_kpa=1.5"
 done
-scenario_args="--scenario paper-cylinder --set path.steps=45 --set path.translate_m=[0,-0.003,0]
+scenario_args="--scenario paper-cylinder --set path.steps=45 --set path.translate_m=[0,-0.001,0]
   --set hand.grasp_torque_nm=0.6 $low_thresholds"
 timeout 300 "$fb" run $scenario_args --set hand.tactile_layout=bh8-280 --no-figure \
   --out "$tmp/reference" >"$tmp/reference.log" 2>&1 || { cat "$tmp/reference.log"; fail "fingerbench run failed"; }
