@@ -1,6 +1,6 @@
 // coulomb: the lightest squeeze that holds an object still must be what Coulomb's law asks of the
 // contacts the grasp actually has. Per object and friction, a hold-only trial (torque-limited
-// fingers, no position hold) is run at grasp torques bisected (in log space) between a feather
+// fingers, worm-locked) is run at grasp torques bisected (in log space) between a feather
 // touch and the drive's ceiling for the lightest that holds 5 s. At that grasp, the contacts'
 // Coulomb capacity is sum_i Fn_i (mu cos(beta_i) + sin(beta_i)) (grasp-physics.md section 4),
 // from Bullet's manifolds (fingers and palm). A grasp at the verge of slipping has capacity = m g,

@@ -1,6 +1,6 @@
 // graspable: every catalogue object, in its default presentation at mu 0.5, is lifted and held
 // 20 s with no in-hand motion, touched by every finger the plan uses. The grasp is the scenario's
-// own (closing with its grasp torque, then its position hold): what every trial starts from.
+// own (closing with its grasp torque, then retargeted to its stall): what every trial starts from.
 // Goal: all objects pass. No in-hand motion: the object moves less than 1 mm and turns less than
 // 1 deg relative to the palm over the 20 s (a grasp that holds does not creep: grasp-physics.md
 // section 4, "zero drift is the right acceptance test"), and followed the lift within 2 mm.

@@ -5,7 +5,7 @@
 // shown at t=10s in Figure 6b)"; the fingers close from t = 0 to 10 s and the lift follows from
 // t = 10 to 18 s. So the instant is the end of closing, before the lift: the last 30 Hz frame of
 // the trial's "close" phase (its settle included), each finger's maximum pad pressure, as the
-// paper's Figure 6b plots it. The first frame of the task (after the lift and the position hold)
+// paper's Figure 6b plots it. The first frame of the task (after the lift and the retargeting)
 // is reported beside it, not judged: the paper gives no numbers there. Goal: each finger within
 // +-30 % of the paper's value (relative).
 #include <cmath>
