@@ -1,9 +1,12 @@
 // fingerbench plan: the geometric planner on its own. Closes the hand on a catalogue object to
-// the nominal grasp, plans the object path and writes the finger trajectory CSV the core reads.
+// the nominal grasp, plans the object path and writes the finger trajectory CSV the core reads,
+// and optionally the planned object poses and rolling contacts per waypoint.
 #include <cmath>
 #include <cstdio>
+#include <fstream>
 #include <numbers>
 #include <sstream>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -65,6 +68,45 @@ sim::ObjectPath path_from(const Args& args, const sim::ObjectPath& default_path)
   return path;
 }
 
+// One row per waypoint: the solved object pose (position mm, orientation as a unit quaternion),
+// then per finger the touching link, the contact's position along it, the contact point on the
+// link (palm frame) and on the object (object frame), the signed distance and the planned slide
+// from the previous waypoint.
+std::string contacts_csv(const sim::Plan& plan) {
+  std::ostringstream out;
+  out << "step,object_x_mm,object_y_mm,object_z_mm,object_qw,object_qx,object_qy,object_qz";
+  for (int f = 1; f <= 3; ++f) {
+    const std::string F = "F" + std::to_string(f) + "_";
+    out << ',' << F << "link," << F << "along_link_mm," << F << "palm_x_mm," << F << "palm_y_mm,"
+        << F << "palm_z_mm," << F << "object_x_mm," << F << "object_y_mm," << F << "object_z_mm,"
+        << F << "distance_mm," << F << "slide_mm";
+  }
+  out << '\n';
+  char buf[64];
+  auto cell = [&](double v, const char* format = ",%.6f") {
+    std::snprintf(buf, sizeof buf, format, v);
+    out << buf;
+  };
+  for (std::size_t i = 0; i < plan.waypoints.size(); ++i) {
+    const sim::PlanWaypoint& w = plan.waypoints[i];
+    out << i;
+    const Eigen::Vector3d p = w.object_pose.translation() * 1e3;
+    const Eigen::Quaterniond q(w.object_pose.linear());
+    for (double v : {p.x(), p.y(), p.z()}) cell(v);
+    for (double v : {q.w(), q.x(), q.y(), q.z()}) cell(v, ",%.9f");
+    for (const sim::FingerContact& c : w.contacts) {
+      out << ',' << (c.link == core::kinematics::Link::Distal ? "distal" : "proximal");
+      cell(c.along_link_m * 1e3);
+      for (double v : {c.on_link.x(), c.on_link.y(), c.on_link.z()}) cell(v * 1e3);
+      for (double v : {c.on_object.x(), c.on_object.y(), c.on_object.z()}) cell(v * 1e3);
+      cell(c.distance_m * 1e3);
+      cell(c.slide_m * 1e3);
+    }
+    out << '\n';
+  }
+  return out.str();
+}
+
 void print_counts(const char* label, const core::MotorCounts& c) {
   std::printf("%s F1 %d, F2 %d, F3 %d, SPREAD %d counts\n", label, c[0], c[1], c[2], c[3]);
 }
@@ -76,8 +118,9 @@ int run_plan(int argc, char** argv) {
       "fingerbench plan",
       "Plan an in-hand motion of a grasped object with the geometric planner (FCL, nominal\n"
       "sizes, rigid bodies): close the hand on the object to the nominal grasp, move the\n"
-      "object along the path in the palm frame and keep every finger on its nominal\n"
-      "surface. Writes the finger trajectory CSV (F1,F2,F3,SPREAD; row 0 = the grasp).");
+      "object along the path in the palm frame, every contact rolling (the path's free pose\n"
+      "components solved for it). Writes the finger trajectory CSV (F1,F2,F3,SPREAD; row 0 =\n"
+      "the grasp).");
   parser.option("--object", "NAME", "catalogue object", Required::Yes);
   parser.repeated("--set", "object.KEY=VALUE", "override a field of the object");
   parser.option("--object-pose", "X,Y,Z",
@@ -93,6 +136,10 @@ int run_plan(int argc, char** argv) {
   parser.option("--step-deg", "S", "largest rotation step", std::string("1"));
   parser.option("--squeeze-mm", "D", "keep the fingers this deep in the nominal surface",
                 std::string("0"));
+  parser.option("--max-slide-mm", "D",
+                "a step that cannot roll with less sliding than this at every contact is "
+                "infeasible",
+                std::to_string(sim::PlannerOptions{}.max_slide_per_step_m * 1e3));
   parser.option("--bias-counts", "B", "error model: bias added to every step's increment",
                 std::string("0"));
   parser.option("--noise-counts", "S", "error model: Gaussian std of every step's increment",
@@ -100,8 +147,13 @@ int run_plan(int argc, char** argv) {
   parser.option("--size-error", "F", "error model: planner believes the object is 1+F its size",
                 std::string("0"));
   parser.option("--seed", "N", "seed of the error model's noise", std::string("0"));
-  parser.flag("--truncate", "stop the trajectory before an unreachable step instead of failing");
+  parser.flag("--truncate",
+              "stop the trajectory before an infeasible step (joint limit, contact off its link, "
+              "no rolling solution) instead of failing");
   parser.option("--out", "FILE", "trajectory CSV to write", Required::Yes);
+  parser.option("--contacts", "FILE",
+                "also write the solved object pose and each finger's rolling contact per "
+                "waypoint (CSV)");
   parser.epilog(
       "Without --translate/--rotate-deg the object moves across the hand towards F1/F2 (-y)\n"
       "by 3/4 of what the fingers can follow. Bias and noise accumulate over the steps.\n\n"
@@ -125,6 +177,7 @@ int run_plan(int argc, char** argv) {
 
   sim::PlannerOptions options;
   options.squeeze_m = args.number("--squeeze-mm") / 1000.0;
+  options.max_slide_per_step_m = args.number("--max-slide-mm") / 1000.0;
   options.on_unreachable =
       args.flag("--truncate") ? sim::UnreachablePolicy::Truncate : sim::UnreachablePolicy::Throw;
   sim::PlannerErrorModel errors;
@@ -139,6 +192,12 @@ int run_plan(int argc, char** argv) {
                          setup.object_pose};
   const sim::Plan plan = sim::plan_path(object, grasp, path, options, errors);
   io::write_trajectory(args.get("--out"), plan.trajectory());
+  if (args.find("--contacts")) {
+    const std::string file = args.get("--contacts");
+    std::ofstream out(file);
+    out << contacts_csv(plan);
+    if (!out) throw std::runtime_error("plan: cannot write " + file);
+  }
 
   const Eigen::Vector3d p = setup.object_pose.translation();
   std::printf("plan %s: object at %.4f, %.4f, %.4f m (palm), spread %.1f deg\n",
@@ -149,11 +208,13 @@ int run_plan(int argc, char** argv) {
   std::printf("  %zu waypoints (%d steps planned)%s\n", plan.waypoints.size(), plan.planned_steps,
               plan.truncated ? ", TRUNCATED" : "");
   if (plan.truncated) std::printf("  %s\n", plan.truncation.c_str());
+  std::printf("  planned sliding: at most %.4f mm per step\n", plan.max_slide_m * 1e3);
   std::printf("  distance queries: %llu (%.1f per waypoint), %.3f ms (%.1f us per waypoint)\n",
               static_cast<unsigned long long>(plan.fcl_queries),
               static_cast<double>(plan.fcl_queries) / waypoints, plan.fcl_wall_s * 1e3,
               plan.fcl_wall_s / waypoints * 1e6);
   std::printf("  wrote %s\n", args.get("--out").c_str());
+  if (args.find("--contacts")) std::printf("  wrote %s\n", args.get("--contacts").c_str());
   return 0;
 }
 

@@ -1,4 +1,5 @@
-// The object path split into steps, each step's touch counts, and the error model on top.
+// The object path split into steps, each step rolled and checked (planner_step), and the error
+// model on top.
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -8,6 +9,8 @@
 #include <string>
 
 #include "fingerbench/sim/planner.hpp"
+#include "planner_rolling.hpp"
+#include "planner_step.hpp"
 
 namespace fingerbench::sim {
 namespace {
@@ -16,7 +19,6 @@ namespace kin = core::kinematics;
 
 constexpr int kMaxSteps = 1'000'000;
 constexpr auto kSpread = static_cast<std::size_t>(core::Motor::Spread);
-
 void require_finite(double v, const char* field) {
   if (!std::isfinite(v)) {
     throw std::invalid_argument(std::string("planner: ") + field + " is not finite");
@@ -60,16 +62,6 @@ void validate(const PlannerErrorModel& e) {
   if (e.size_error <= -1.0) {
     throw std::invalid_argument("planner: error model size_error must be > -1 (a positive size)");
   }
-}
-
-Eigen::Isometry3d pose_at(const Eigen::Isometry3d& start, const ObjectPath& path,
-                          const Eigen::Vector3d& axis, double fraction) {
-  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
-  pose.translation() = start.translation() + fraction * path.translation_m;
-  // Rotation about an axis through the object's reference point, axes of the palm frame.
-  pose.linear() =
-      Eigen::AngleAxisd(fraction * path.rotation_rad, axis).toRotationMatrix() * start.linear();
-  return pose;
 }
 
 std::int32_t spread_at(std::int32_t start_counts, const ObjectPath& path, double fraction,
@@ -128,9 +120,11 @@ Plan plan_path(const objects::ObjectSpec& object, const Grasp& grasp, const Obje
                const PlannerOptions& options, const PlannerErrorModel& errors) {
   validate(errors);
   require_finite(options.squeeze_m, "squeeze_m");
+  if (!(options.max_slide_per_step_m > 0.0) || !std::isfinite(options.max_slide_per_step_m)) {
+    throw std::invalid_argument("planner: max_slide_per_step_m must be > 0 and finite");
+  }
   const int steps = path.step_count();
-  const Eigen::Vector3d axis =
-      path.rotation_rad != 0.0 ? path.rotation_axis.normalized() : Eigen::Vector3d::UnitZ();
+  const detail::StepMotion motion = detail::step_motion(path, steps);
   const ContactScene scene(object, options.hand, 1.0 + errors.size_error);
   const std::int32_t max_counts = kin::proximal_counts(kin::kProximalMaxRad);
 
@@ -144,36 +138,26 @@ Plan plan_path(const objects::ObjectSpec& object, const Grasp& grasp, const Obje
         solve_touch(scene, f, grasp.counts, grasp.object_pose, options, 0);
   }
   const auto touch0 = previous.touch_counts;
-  auto contacts_at = [&](PlanWaypoint& w) {
-    core::MotorCounts at = w.counts;
-    for (std::size_t k = 0; k < core::kFingerCount; ++k) at[k] = w.touch_counts[k];
-    const kin::JointAngles q = kin::joint_angles(at);
-    for (int f = 1; f <= core::kFingerCount; ++f) {
-      w.contacts[static_cast<std::size_t>(f - 1)] = scene.finger_contact(f, q, w.object_pose);
-    }
-  };
-  contacts_at(previous);
+  detail::find_contacts(scene, previous);
 
   Plan plan;
   plan.planned_steps = steps;
   plan.waypoints.reserve(static_cast<std::size_t>(steps) + 1);
   plan.waypoints.push_back(previous);
 
+  // Warm start: each step's free components and count increments start from the previous step's.
+  detail::RollingGuess increments;
+  increments.free = Eigen::VectorXd::Zero(motion.free_count());
+
   GaussianSource gauss(errors.seed);
   std::array<double, core::kFingerCount> accumulated_error{};
   for (int i = 1; i <= steps; ++i) {
     const double fraction = static_cast<double>(i) / steps;
     PlanWaypoint w;
-    w.object_pose = pose_at(grasp.object_pose, path, axis, fraction);
     try {
-      core::MotorCounts search = previous.counts;
-      search[kSpread] = spread_at(grasp.counts[kSpread], path, fraction, i);
-      for (std::size_t k = 0; k < core::kFingerCount; ++k) search[k] = previous.touch_counts[k];
-      for (int f = 1; f <= core::kFingerCount; ++f) {
-        const auto k = static_cast<std::size_t>(f - 1);
-        w.touch_counts[k] = solve_touch(scene, f, search, w.object_pose, options, i);
-      }
-      w.counts[kSpread] = search[kSpread];
+      const std::int32_t spread = spread_at(grasp.counts[kSpread], path, fraction, i);
+      w = detail::roll_step(scene, previous, spread, motion, increments, options, i);
+      plan.max_slide_m = std::max(plan.max_slide_m, detail::check_step(options, previous, w, i));
     } catch (const PlanError& e) {
       if (options.on_unreachable == UnreachablePolicy::Throw) throw;
       plan.truncated = true;
@@ -189,7 +173,6 @@ Plan plan_path(const objects::ObjectSpec& object, const Grasp& grasp, const Obje
       w.counts[k] =
           static_cast<std::int32_t>(std::clamp(counts, 0.0, static_cast<double>(max_counts)));
     }
-    contacts_at(w);
     plan.waypoints.push_back(w);
     previous = w;
   }

@@ -47,21 +47,28 @@ double bounding_radius(const objects::Primitive& p, double scale) {
 }
 
 // Exact signed distance of a sphere to a box (box side lengths `sides`, sphere centre in the box
-// frame) and the nearest point on the box surface, in the box frame.
+// frame) and the nearest points on the box surface and on the sphere (the sphere's point deepest
+// towards the box), in the box frame.
 double sphere_box_distance(const Eigen::Vector3d& sides, const Eigen::Vector3d& centre,
-                           double radius, Eigen::Vector3d* on_box) {
+                           double radius, Eigen::Vector3d* on_box, Eigen::Vector3d* on_sphere) {
   const Eigen::Vector3d half = 0.5 * sides;
   const Eigen::Vector3d q = centre.cwiseAbs() - half;
   if ((q.array() > 0.0).any()) {
     const Eigen::Vector3d clamped = centre.cwiseMax(-half).cwiseMin(half);
     *on_box = clamped;
-    return (centre - clamped).norm() - radius;
+    const Eigen::Vector3d out = centre - clamped;  // outward from the box, towards the centre
+    const double gap = out.norm();
+    *on_sphere = gap > 0.0 ? Eigen::Vector3d(centre - radius / gap * out) : clamped;
+    return gap - radius;
   }
   // Centre inside: the nearest face is the one with the largest (least negative) q.
   Eigen::Index axis = 0;
   const double depth = q.maxCoeff(&axis);
+  const double side = centre(axis) < 0.0 ? -1.0 : 1.0;
   *on_box = centre;
-  (*on_box)(axis) = centre(axis) < 0.0 ? -half(axis) : half(axis);
+  (*on_box)(axis) = side * half(axis);
+  *on_sphere = centre;
+  (*on_sphere)(axis) -= side * radius;
   return depth - radius;
 }
 
@@ -123,11 +130,13 @@ struct ContactScene::Impl {
   mutable std::uint64_t queries = 0;
   mutable double wall_s = 0.0;
 
-  // Minimum signed distance of one placed box to the object; nearest point on the box (palm).
+  // Minimum signed distance of one placed box to the object; nearest points on the box and on the
+  // object (palm frame).
   // Primitives are visited nearest-first by a bounding-sphere lower bound, and skipped once that
   // bound cannot beat the best distance so far: hollow objects are dozens of plates.
   double box_distance(const fcl::Boxd& box, const Eigen::Isometry3d& box_pose,
-                      const Eigen::Isometry3d& object_pose, Eigen::Vector3d* on_box) const {
+                      const Eigen::Isometry3d& object_pose, Eigen::Vector3d* on_box,
+                      Eigen::Vector3d* on_object) const {
     const auto start = std::chrono::steady_clock::now();
     const double box_radius = 0.5 * box.side.norm();
     for (std::size_t i = 0; i < object.size(); ++i) {
@@ -142,12 +151,14 @@ struct ContactScene::Impl {
       const PlacedPrimitive& p = object[index];
       double d = 0.0;
       Eigen::Vector3d nearest = Eigen::Vector3d::Zero();
+      Eigen::Vector3d nearest_object = Eigen::Vector3d::Zero();
       if (p.sphere_radius_m > 0.0) {
         // Closed form: libccd's EPA over-estimates small sphere penetrations at box edges by up
         // to ~0.07 mm (measured), which shows as a jump in the distance at the touching count.
         const Eigen::Vector3d centre = box_pose.inverse() * (object_pose * p.pose).translation();
-        d = sphere_box_distance(box.side, centre, p.sphere_radius_m, &nearest);
+        d = sphere_box_distance(box.side, centre, p.sphere_radius_m, &nearest, &nearest_object);
         nearest = box_pose * nearest;
+        nearest_object = box_pose * nearest_object;
       } else {
         const fcl::Transform3d object_tf = object_pose * p.pose;
         fcl::DistanceResultd result;  // fresh per query: a reused result keeps the old minimum
@@ -159,11 +170,13 @@ struct ContactScene::Impl {
         }
         d = result.min_distance;
         nearest = result.nearest_points[0];
+        nearest_object = result.nearest_points[1];
       }
       ++queries;
       if (d < best) {
         best = d;
         if (on_box != nullptr) *on_box = nearest;
+        if (on_object != nullptr) *on_object = nearest_object;
       }
     }
     wall_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -228,7 +241,7 @@ double ContactScene::link_distance(int finger, kin::Link link, const kin::JointA
     throw std::invalid_argument("planner: the knuckle is not a contact link");
   }
   const Eigen::Isometry3d pose = kin::link_pose(impl_->hand, finger, link, q) * impl_->offset(link);
-  return impl_->box_distance(impl_->box(link), pose, object_pose, nullptr);
+  return impl_->box_distance(impl_->box(link), pose, object_pose, nullptr, nullptr);
 }
 
 FingerContact ContactScene::finger_contact(int finger, const kin::JointAngles& q,
@@ -238,13 +251,16 @@ FingerContact ContactScene::finger_contact(int finger, const kin::JointAngles& q
   for (kin::Link link : {kin::Link::Proximal, kin::Link::Distal}) {
     const Eigen::Isometry3d frame = kin::link_pose(impl_->hand, finger, link, q);
     Eigen::Vector3d on_box = Eigen::Vector3d::Zero();
-    const double d =
-        impl_->box_distance(impl_->box(link), frame * impl_->offset(link), object_pose, &on_box);
+    Eigen::Vector3d on_object = Eigen::Vector3d::Zero();
+    const double d = impl_->box_distance(impl_->box(link), frame * impl_->offset(link), object_pose,
+                                         &on_box, &on_object);
     if (d < best.distance_m) {
       best.distance_m = d;
       best.link = link;
       // FCL 0.7 reports nearest points in the world (here: palm) frame.
       best.along_link_m = (frame.inverse() * on_box).x();
+      best.on_link = on_box;
+      best.on_object = object_pose.inverse() * on_object;
     }
   }
   return best;

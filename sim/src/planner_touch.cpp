@@ -3,22 +3,16 @@
 // up to a maximum, so a thin wall is never stepped over) and narrow the bracket to one count.
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <stdexcept>
 #include <string>
 
 #include "fingerbench/sim/planner.hpp"
+#include "planner_step.hpp"
 
 namespace fingerbench::sim {
 namespace {
 
 namespace kin = core::kinematics;
-
-std::string mm(double m) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.3f mm", m * 1000.0);
-  return buf;
-}
 
 std::string step_name(int step) {
   return step == 0 ? std::string("the grasp (step 0)") : "step " + std::to_string(step);
@@ -72,17 +66,19 @@ std::int32_t solve_touch(const ContactScene& scene, int finger, const core::Moto
     if (closing && at == max_counts) {
       throw PlanError(step, finger,
                       "planner: at " + step_name(step) + ", finger F" + std::to_string(finger) +
-                          " cannot reach the object's surface within its joint range: fully "
+                          " cannot reach the object's surface within its joint range (joint "
+                          "limit): fully "
                           "closed (" +
-                          std::to_string(max_counts) + " counts) it is still " + mm(f_at) +
+                          std::to_string(max_counts) + " counts) it is still " + detail::mm(f_at) +
                           " short of the target");
     }
     if (!closing && at == 0) {
       throw PlanError(step, finger,
                       "planner: at " + step_name(step) + ", finger F" + std::to_string(finger) +
-                          " cannot clear the object's surface within its joint range: fully "
+                          " cannot clear the object's surface within its joint range (joint "
+                          "limit): fully "
                           "open (0 counts) it still penetrates " +
-                          mm(-f_at - target_m) + " into the object");
+                          detail::mm(-f_at - target_m) + " into the object");
     }
     at = closing ? std::min(max_counts, at + step_counts)
                  : std::max(std::int32_t{0}, at - step_counts);

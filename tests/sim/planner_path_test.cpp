@@ -1,6 +1,6 @@
-// The planner: waypoints keep every finger on the moved nominal surface, the signs of the finger
-// motions follow the object, the error model is exact at zero and deterministic, unreachable
-// paths fail as documented.
+// The planner: waypoints keep every finger on the nominal surface at the solved (rolling) object
+// pose, the signs of the finger motions follow the object, the error model is exact at zero and
+// deterministic, infeasible paths fail as documented. Rolling itself: planner_rolling_test.cpp.
 #include <cmath>
 #include <string>
 
@@ -8,6 +8,7 @@
 
 #include "fingerbench/core/kinematics.hpp"
 #include "fingerbench/sim/planner.hpp"
+#include "planner_sliding.hpp"
 #include "planner_test_objects.hpp"
 
 namespace fingerbench::sim {
@@ -68,7 +69,7 @@ TEST(Planner, NominalGraspTouchesWithEveryFinger) {
   }
 }
 
-TEST(Planner, WaypointsTouchTheMovedNominalSurface) {
+TEST(Planner, WaypointsTouchTheNominalSurfaceAtTheSolvedPose) {
   const Scenario tin = tin_scenario();
   const Plan tin_plan = plan_path(tin.object, nominal(tin), translation({0.0, -0.012, 0.0}, 12));
   ASSERT_EQ(tin_plan.waypoints.size(), 13u);
@@ -76,9 +77,12 @@ TEST(Planner, WaypointsTouchTheMovedNominalSurface) {
   expect_on_surface(tin, tin_plan);
   EXPECT_NEAR(tin_plan.waypoints.back().object_pose.translation().y(), -0.012, 1e-12);
 
-  const Scenario ball = ball_scenario();
+  // The ball with F1/F2 opposite F3 (at 120 deg it cannot roll: planner_rolling_test.cpp).
+  const PlanSetup ball_setup = default_setup(test::ball(), {}, 0.0);
+  const Scenario ball{test::ball(), ball_setup.object_pose, 0.0};
   const Plan ball_plan =
-      plan_path(ball.object, nominal(ball), translation({0.0, -0.02, 0.004}, 10));
+      plan_path(ball.object, nominal(ball), translation({0.0, -0.008, 0.002}, 8));
+  EXPECT_FALSE(ball_plan.truncated) << ball_plan.truncation;
   expect_on_surface(ball, ball_plan);
 }
 
@@ -104,26 +108,26 @@ TEST(Planner, ZeroPathReturnsTheGrasp) {
   }
 }
 
-TEST(Planner, RotatingACylinderAboutItsAxisLeavesTheFingers) {
+TEST(Planner, RotatingACylinderAboutItsAxisRollsItAcrossTheHand) {
+  // Turning the tin about its own axis between opposed pads is rolling only if it also moves
+  // across them (by ~R per radian): the fingers follow, nothing slides.
   const Scenario s = tin_scenario();
   const Grasp g = nominal(s);
   ObjectPath path;
-  path.rotation_rad = 0.5;
+  path.rotation_rad = 0.03;
   path.rotation_axis = Eigen::Vector3d(2.0, 0.0, 0.0);  // palm x = the tin's axis
-  path.max_step_rad = 0.1;
+  path.max_step_rad = 0.005;
   const Plan plan = plan_path(s.object, g, path);
-  ASSERT_EQ(plan.waypoints.size(), 6u);  // 0.5 rad in 0.1 rad steps
-  for (const PlanWaypoint& w : plan.waypoints) {
-    for (int k = 0; k < 3; ++k) {
-      EXPECT_NEAR(w.counts[static_cast<std::size_t>(k)], g.counts[static_cast<std::size_t>(k)], 2);
-    }
-  }
-  // A block is not round: the same rotation moves its fingers.
-  const Scenario b{test::block(), s.pose, 0.0};
-  const Plan block_plan = plan_path(b.object, nominal(b), path);
-  EXPECT_GT(std::abs(block_plan.waypoints.back().counts[2] - block_plan.waypoints[0].counts[2]),
-            1000);
-  expect_on_surface(b, block_plan);
+  ASSERT_EQ(plan.waypoints.size(), 7u);  // 0.03 rad in 0.005 rad steps
+  expect_on_surface(s, plan);
+  EXPECT_LT(test::max_sliding(kin::HandGeometry{}, plan), 0.01e-3);
+  const PlanWaypoint& last = plan.waypoints.back();
+  const double radius = 0.0381;
+  EXPECT_GT(std::abs(last.object_pose.translation().y() - s.pose.translation().y()),
+            0.5 * radius * path.rotation_rad);
+  EXPECT_GT(std::abs(last.counts[2] - g.counts[2]), 100);
+  const Eigen::AngleAxisd turn(last.object_pose.linear() * s.pose.linear().transpose());
+  EXPECT_NEAR(turn.angle(), path.rotation_rad, 1e-9);
 }
 
 TEST(Planner, MovingTowardsF3OpensF3AndClosesF1F2) {
@@ -253,14 +257,14 @@ TEST(Planner, SizeErrorPlansForTheBelievedObject) {
   EXPECT_NE(believed.waypoints.back().touch_counts, exact.waypoints.back().touch_counts);
 }
 
-TEST(Planner, UnreachablePathThrowsNamingStepAndFinger) {
+TEST(Planner, InfeasiblePathThrowsNamingStepAndFinger) {
   const Scenario s = tin_scenario();
   const Grasp g = nominal(s);
-  // Pulled 150 mm out of the hand: the fingers lose it part-way.
+  // Pulled 150 mm out of the hand along the palm normal: the fingers cannot follow by rolling.
   const ObjectPath path = translation({0.0, 0.0, 0.15}, 40);
   try {
     plan_path(s.object, g, path);
-    FAIL() << "an unreachable path was planned";
+    FAIL() << "an infeasible path was planned";
   } catch (const PlanError& e) {
     EXPECT_GT(e.step(), 0);
     EXPECT_LT(e.step(), 40);
@@ -269,7 +273,6 @@ TEST(Planner, UnreachablePathThrowsNamingStepAndFinger) {
     const std::string what = e.what();
     EXPECT_NE(what.find("step " + std::to_string(e.step())), std::string::npos) << what;
     EXPECT_NE(what.find("finger F" + std::to_string(e.finger())), std::string::npos) << what;
-    EXPECT_NE(what.find("cannot reach"), std::string::npos) << what;
 
     // Truncation instead: the plan stops before that step and says why.
     PlannerOptions truncate;

@@ -2,12 +2,26 @@
 // The geometric planner for in-hand manipulation of a grasped object (the paper's section 3-4):
 // from the grasp (motor counts and the object's pose in the palm frame) and a desired object path
 // in the palm frame (a translation and a rotation about an axis through the object's reference
-// point, split into steps), it computes per-waypoint motor counts that keep each finger on the
-// object's nominal surface. Per finger the distal is coupled at 1/3 of the proximal, so each
-// finger's unknown is one motor count: the count at which the signed FCL distance between the
-// finger's links (boxes placed with core::kinematics::link_pose) and the moved nominal object is
-// -squeeze, found by bracketing and bisection. No physics, rigid bodies, nominal sizes: these
-// idealisations are what make contact pressure decay over long motions in the physics.
+// point, split into steps), it computes per-waypoint motor counts and object poses along which
+// every finger keeps its contact by ROLLING (grasp-physics.md 1.2-1.4). Per finger the distal is
+// coupled at 1/3 of the proximal and the spread follows the path, so each finger has one unknown
+// motor count. Keeping a finger merely on the moved surface constrains only the normal and
+// silently demands sliding; rolling without slip also zeroes the two tangential components of
+// the relative motion at each contact. Those 9 constraints leave the hand a low-dimensional family
+// of object motions, so per step the planner solves the finger counts together with the object
+// pose components the path leaves free (translation across the path's direction, rotation about
+// axes other than the path's own): each finger at signed FCL distance -squeeze (links as boxes
+// placed with core::kinematics::link_pose, the moved nominal object) and each contact point,
+// moved once as a material point of its link and once of the object, arriving at the same place
+// (damped Gauss-Newton, numerical Jacobians). The waypoint's object pose is the solved one; the
+// counts are then each finger's first count at -squeeze on it (bracketing and bisection), and
+// the contacts are re-found from FCL's nearest points, which is where rolling carried them.
+// No physics, rigid bodies, nominal sizes: these idealisations are what make contact pressure
+// decay over long motions in the physics.
+//
+// A path stops being feasible where a finger hits a joint limit, a contact leaves its link (past
+// the fingertip, as the paper's tin run stopped when F3 reached its fingertip, PAPER:126), or no
+// pose lets every contact roll (the best solution still slides more than max_slide_per_step_m).
 //
 // Waypoints are relative to the grasp: waypoint i = grasp + (touch(pose_i) - touch(pose_0)) per
 // finger, so a grasp that squeezes beyond the nominal surface (as a torque-limited physical grasp
@@ -30,9 +44,12 @@
 
 namespace fingerbench::sim {
 
-// The desired object motion, in the palm frame. Waypoint i of N moves the object by i/N of the
-// translation and rotates it by i/N of the angle about `rotation_axis` through the object's
-// reference point (its frame origin); the spread moves by i/N of `spread_delta_rad`.
+// The desired object motion, in the palm frame. Waypoint i of N moves the object's reference point
+// (its frame origin) by i/N of the translation along the translation's direction and rotates it
+// by i/N of the angle about `rotation_axis` through that point; the spread moves by i/N of
+// `spread_delta_rad`. The components the path leaves free (translation across its direction,
+// rotation about other axes; all six for a path without translation and rotation) are what
+// rolling requires them to be.
 struct ObjectPath {
   Eigen::Vector3d translation_m = Eigen::Vector3d::Zero();
   double rotation_rad = 0.0;
@@ -66,7 +83,8 @@ struct PlannerErrorModel {
   }
 };
 
-// What to do when a finger cannot reach the nominal surface within its joint range at a step.
+// What to do when a step is infeasible: a finger cannot reach the nominal surface within its joint
+// range, a contact leaves its link, or no rolling solution exists.
 enum class UnreachablePolicy {
   Throw,     // PlanError naming the step and the finger (default)
   Truncate,  // stop before that step: Plan::truncated, Plan::truncation holds the message
@@ -82,6 +100,13 @@ struct PlannerOptions {
   // no thin wall of a hollow object is stepped over.
   std::int32_t bracket_first_step_counts = 64;
   std::int32_t bracket_max_step_counts = 1024;
+  // A step whose least-sliding solution still slides more than this at some contact (tangential
+  // relative motion of the contact point as a material point of the link vs of the object) has
+  // no rolling solution. With the spread held, exact rolling needs a special grasp (e.g. the
+  // symmetric planar ones of default_setup, which roll to < 1 um per 1 mm step); a generic one
+  // is locked (grasp-physics.md 1.3) and slides a little, or a lot where a contact changes
+  // primitive. The default is the 0.5 mm per step the perfect-planner fidelity check accepts.
+  double max_slide_per_step_m = 0.0005;
 };
 
 // The grasp a plan starts from: measured (or nominal) motor counts and the object pose, both in
@@ -96,6 +121,12 @@ struct FingerContact {
   core::kinematics::Link link = core::kinematics::Link::Proximal;
   double along_link_m = 0.0;  // contact position along the link from its joint axis (x of link)
   double distance_m = 0.0;    // signed distance at the solved count (about -squeeze)
+  Eigen::Vector3d on_link = Eigen::Vector3d::Zero();    // nearest point of the link, palm frame
+  Eigen::Vector3d on_object = Eigen::Vector3d::Zero();  // nearest point of the object, its frame
+  // Planned sliding from the previous waypoint (m): the tangential motion of the previous contact
+  // point as a material point of the link relative to the object. 0 at the grasp and where the
+  // touching link changed (a primitive change).
+  double slide_m = 0.0;
 };
 
 struct PlanWaypoint {
@@ -112,12 +143,14 @@ struct Plan {
   std::string truncation;         // the PlanError message that truncated the plan
   std::uint64_t fcl_queries = 0;  // distance queries (link box x primitive) over the plan
   double fcl_wall_s = 0.0;        // wall time spent in them
+  double max_slide_m = 0.0;       // the largest FingerContact::slide_m of the plan
   std::vector<core::MotorCounts> trajectory() const;  // the counts of every waypoint
 };
 
-// A finger cannot touch the nominal surface within its joint range (finger 1..3), or the spread
-// leaves its range (finger 0). step = 0 for the grasp. The message names both, e.g. "planner: at
-// step 14, finger F1 cannot clear the object's surface within its joint range: ...".
+// A step is infeasible for finger 1..3 (a joint limit, its contact leaves the link, no rolling
+// solution) or the spread leaves its range (finger 0). step = 0 for the grasp. The message names
+// both and why, e.g. "planner: at step 14, finger F1 cannot clear the object's surface within its
+// joint range (joint limit): ...".
 class PlanError : public std::runtime_error {
  public:
   PlanError(int step, int finger, const std::string& what);
@@ -150,7 +183,8 @@ class ContactScene {
   double link_distance(int finger, core::kinematics::Link link,
                        const core::kinematics::JointAngles& q,
                        const Eigen::Isometry3d& object_pose) const;
-  // Minimum over the proximal and distal links, and which link and where (along its x).
+  // Minimum over the proximal and distal links, and which link and where (along its x; nearest
+  // points; slide_m is left 0).
   FingerContact finger_contact(int finger, const core::kinematics::JointAngles& q,
                                const Eigen::Isometry3d& object_pose) const;
   double finger_distance(int finger, const core::kinematics::JointAngles& q,
@@ -179,7 +213,7 @@ core::MotorCounts nominal_grasp(const objects::ObjectSpec& object,
                                 const Eigen::Isometry3d& object_pose, double spread_rad,
                                 const PlannerOptions& options = {});
 
-// Plans `path` from `grasp`. Throws PlanError (or truncates, per options) on an unreachable step,
+// Plans `path` from `grasp`. Throws PlanError (or truncates, per options) on an infeasible step,
 // std::invalid_argument on an invalid path, error model or options.
 Plan plan_path(const objects::ObjectSpec& object, const Grasp& grasp, const ObjectPath& path,
                const PlannerOptions& options = {}, const PlannerErrorModel& errors = {});

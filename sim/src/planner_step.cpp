@@ -1,0 +1,164 @@
+// One step of a plan: roll the contacts (planner_rolling), put every finger at its first count
+// on the solved pose, re-find the contacts there, and refuse the step where a finger hits a joint
+// limit, a contact rolls off its link or the least-sliding motion still slides too much.
+#include "planner_step.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <string>
+
+namespace fingerbench::sim::detail {
+namespace {
+
+namespace kin = core::kinematics;
+
+constexpr auto kSpread = static_cast<std::size_t>(core::Motor::Spread);
+
+// A contact this close to the fingertip end of the distal link (or to the knuckle end of the
+// proximal one) is on the link's end edge: rolling on would carry it off the link.
+constexpr double kLinkEndMarginM = 1e-4;
+
+bool at_link_end(const kin::HandGeometry& hand, const FingerContact& c) {
+  return (c.link == kin::Link::Distal && c.along_link_m >= hand.a3_m - kLinkEndMarginM) ||
+         (c.link == kin::Link::Proximal && c.along_link_m <= kLinkEndMarginM);
+}
+
+std::string at_finger(int step, int finger) {
+  return "planner: at step " + std::to_string(step) + ", finger F" + std::to_string(finger);
+}
+
+// The rolling solution needs a count beyond the finger's range.
+void require_in_joint_range(const std::array<double, core::kFingerCount>& counts, int step) {
+  const double max_counts = kin::proximal_counts(kin::kProximalMaxRad);
+  for (int f = 1; f <= core::kFingerCount; ++f) {
+    const double c = counts[static_cast<std::size_t>(f - 1)];
+    if (c < 0.0 || c > max_counts) {
+      char buf[160];
+      std::snprintf(buf, sizeof buf,
+                    " reaches a joint limit: rolling the object needs %.0f counts, beyond %s "
+                    "(%.0f counts)",
+                    c, c < 0.0 ? "fully open" : "fully closed", c < 0.0 ? 0.0 : max_counts);
+      throw PlanError(step, f, at_finger(step, f) + buf);
+    }
+  }
+}
+
+// A contact that rolled onto the end edge of the finger (past the fingertip or the knuckle) is
+// leaving it. One that was there already (a grasp on the fingertip's edge) may pivot about it.
+void require_on_link(const kin::HandGeometry& hand, const FingerContact& before,
+                     const FingerContact& c, int step, int f) {
+  if (!at_link_end(hand, c) || at_link_end(hand, before)) return;
+  if (c.link == kin::Link::Distal) {
+    throw PlanError(step, f,
+                    at_finger(step, f) + ": the contact leaves the link past the fingertip (" +
+                        mm(c.along_link_m) + " along the distal link of " + mm(hand.a3_m) + ")");
+  }
+  throw PlanError(step, f,
+                  at_finger(step, f) +
+                      ": the contact leaves the link at the knuckle end of the proximal link (" +
+                      mm(c.along_link_m) + " along it)");
+}
+
+}  // namespace
+
+std::string mm(double m) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.3f mm", m * 1000.0);
+  return buf;
+}
+
+core::MotorCounts touch_counts_of(const PlanWaypoint& w) {
+  core::MotorCounts at = w.counts;
+  for (std::size_t k = 0; k < core::kFingerCount; ++k) at[k] = w.touch_counts[k];
+  return at;
+}
+
+void find_contacts(const ContactScene& scene, PlanWaypoint& w) {
+  const kin::JointAngles q = kin::joint_angles(touch_counts_of(w));
+  for (int f = 1; f <= core::kFingerCount; ++f) {
+    w.contacts[static_cast<std::size_t>(f - 1)] = scene.finger_contact(f, q, w.object_pose);
+  }
+}
+
+PlanWaypoint roll_step(const ContactScene& scene, const PlanWaypoint& previous, std::int32_t spread,
+                       const StepMotion& motion, RollingGuess& increments,
+                       const PlannerOptions& options, int i) {
+  PlanWaypoint w;
+  w.counts[kSpread] = spread;
+  if (motion.translation.norm() == 0.0 && motion.rotation.norm() == 0.0 &&
+      spread == previous.counts[kSpread]) {
+    // Nothing moves: the contacts stay where they are.
+    w.object_pose = previous.object_pose;
+    w.touch_counts = previous.touch_counts;
+  } else {
+    RollingGuess guess = increments;
+    for (std::size_t k = 0; k < core::kFingerCount; ++k) {
+      guess.counts[k] = previous.touch_counts[k] + increments.counts[k];
+    }
+    auto solve = [&](const RollingGuess& from, const std::array<bool, 3>& rolls) {
+      return solve_rolling_step(scene, previous.object_pose, touch_counts_of(previous),
+                                previous.contacts, spread, motion, from, -options.squeeze_m, rolls);
+    };
+    RollingSolution solution = solve(guess, {true, true, true});
+    // A contact that moved to the finger's other link starts there afresh (a primitive
+    // change): solve again without holding its old point to rolling.
+    std::array<bool, 3> rolls{true, true, true};
+    const kin::JointAngles q_solved = angles(solution.solved.counts, spread);
+    for (int f = 1; f <= core::kFingerCount; ++f) {
+      const auto k = static_cast<std::size_t>(f - 1);
+      rolls[k] =
+          scene.finger_contact(f, q_solved, solution.object_pose).link == previous.contacts[k].link;
+    }
+    if (rolls != std::array<bool, 3>{true, true, true}) solution = solve(solution.solved, rolls);
+    require_in_joint_range(solution.solved.counts, i);
+    w.object_pose = solution.object_pose;
+    // The counts: each finger's first count at -squeeze on the solved pose, so the normal
+    // constraint holds to one count whatever the solver's residual.
+    core::MotorCounts search = w.counts;
+    for (std::size_t k = 0; k < core::kFingerCount; ++k) {
+      search[k] = static_cast<std::int32_t>(std::lround(solution.solved.counts[k]));
+    }
+    for (int f = 1; f <= core::kFingerCount; ++f) {
+      w.touch_counts[static_cast<std::size_t>(f - 1)] =
+          solve_touch(scene, f, search, w.object_pose, options, i);
+    }
+    increments.free = solution.solved.free;
+    for (std::size_t k = 0; k < core::kFingerCount; ++k) {
+      increments.counts[k] = solution.solved.counts[k] - previous.touch_counts[k];
+    }
+  }
+  find_contacts(scene, w);
+  return w;
+}
+
+double check_step(const PlannerOptions& options, const PlanWaypoint& previous, PlanWaypoint& w,
+                  int i) {
+  const kin::JointAngles q_a = kin::joint_angles(touch_counts_of(previous));
+  const kin::JointAngles q_b = kin::joint_angles(touch_counts_of(w));
+  int worst_finger = 0;
+  double worst_slide = 0.0;
+  for (int f = 1; f <= core::kFingerCount; ++f) {
+    const auto k = static_cast<std::size_t>(f - 1);
+    require_on_link(options.hand, previous.contacts[k], w.contacts[k], i, f);
+    // A change of the touching link is a primitive change: the old point says nothing.
+    if (w.contacts[k].link != previous.contacts[k].link) continue;
+    w.contacts[k].slide_m = contact_slide(options.hand, f, previous.contacts[k], q_a,
+                                          previous.object_pose, q_b, w.object_pose)
+                                .norm();
+    if (w.contacts[k].slide_m > worst_slide) {
+      worst_slide = w.contacts[k].slide_m;
+      worst_finger = f;
+    }
+  }
+  if (worst_slide > options.max_slide_per_step_m) {
+    throw PlanError(i, worst_finger,
+                    at_finger(i, worst_finger) + ": no rolling solution (residual " +
+                        mm(worst_slide) + " of sliding in the step, more than the " +
+                        mm(options.max_slide_per_step_m) + " allowed)");
+  }
+  return worst_slide;
+}
+
+}  // namespace fingerbench::sim::detail
