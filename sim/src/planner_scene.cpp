@@ -1,6 +1,7 @@
 // The planner's FCL scene: finger link boxes against the nominal object's primitives. Only
-// primitive-primitive signed distance with GST_LIBCCD is trustworthy in FCL 0.7 (mesh signed
-// distance is wrong, GST_INDEP asserts on box-cylinder), see bullet-fcl-notes.md section 3.
+// primitive-primitive distances with GST_LIBCCD are trustworthy in FCL 0.7 (mesh signed distance
+// is wrong, GST_INDEP asserts on box-cylinder, see bullet-fcl-notes.md section 3; libccd's EPA
+// aborts on some penetrations, so planner_penetration measures depth without it).
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -12,12 +13,9 @@
 #include <vector>
 
 #include <fcl/geometry/shape/box.h>
-#include <fcl/geometry/shape/capsule.h>
-#include <fcl/geometry/shape/cylinder.h>
-#include <fcl/geometry/shape/sphere.h>
-#include <fcl/narrowphase/distance.h>
 
 #include "fingerbench/sim/planner.hpp"
+#include "planner_penetration.hpp"
 
 namespace fingerbench::sim {
 namespace {
@@ -25,7 +23,7 @@ namespace {
 namespace kin = core::kinematics;
 
 struct PlacedPrimitive {
-  std::shared_ptr<fcl::CollisionGeometryd> geometry;
+  std::shared_ptr<detail::PrimitiveDistance> geometry;
   Eigen::Isometry3d pose;        // in the object frame
   double sphere_radius_m = 0;    // > 0: a sphere, measured in closed form (see box_distance)
   double bounding_radius_m = 0;  // of a sphere about pose's origin that holds the primitive
@@ -78,8 +76,8 @@ std::string primitive_field(const objects::ObjectSpec& object, std::size_t index
          " shapes[" + std::to_string(index) + "]";
 }
 
-std::shared_ptr<fcl::CollisionGeometryd> make_geometry(const objects::Primitive& p, double scale,
-                                                       const std::string& field) {
+std::shared_ptr<detail::PrimitiveDistance> make_geometry(const objects::Primitive& p, double scale,
+                                                         const std::string& field) {
   const Eigen::Vector3d s = p.size * scale;
   auto positive = [&](double v, const char* what) {
     if (!(v > 0.0) || !std::isfinite(v)) {
@@ -91,18 +89,18 @@ std::shared_ptr<fcl::CollisionGeometryd> make_geometry(const objects::Primitive&
       positive(s.x(), "size x");
       positive(s.y(), "size y");
       positive(s.z(), "size z");
-      return std::make_shared<fcl::Boxd>(s.x(), s.y(), s.z());  // full side lengths
+      return std::make_shared<detail::PrimitiveDistance>(p.kind, s);
     case objects::ShapeKind::Sphere:
       positive(s.x(), "radius (size x)");
-      return std::make_shared<fcl::Sphered>(s.x());
+      return std::make_shared<detail::PrimitiveDistance>(p.kind, s);
     case objects::ShapeKind::Cylinder:
       positive(s.x(), "radius (size x)");
       positive(s.z(), "length (size z)");
-      return std::make_shared<fcl::Cylinderd>(s.x(), s.z());  // z-aligned, centred
+      return std::make_shared<detail::PrimitiveDistance>(p.kind, s);
     case objects::ShapeKind::Capsule:
       positive(s.x(), "radius (size x)");
       positive(s.z(), "length (size z)");
-      return std::make_shared<fcl::Capsuled>(s.x(), s.z());  // cylindrical part length
+      return std::make_shared<detail::PrimitiveDistance>(p.kind, s);
   }
   throw std::invalid_argument("planner: " + field + ": unknown shape kind");
 }
@@ -124,8 +122,6 @@ struct ContactScene::Impl {
   std::shared_ptr<fcl::Boxd> distal_box;
   Eigen::Isometry3d proximal_offset;
   Eigen::Isometry3d distal_offset;
-  fcl::DistanceRequestd request;                              // signed, for penetrating pairs
-  fcl::DistanceRequestd separation_request;                   // unsigned, tight tolerance
   mutable std::vector<std::pair<double, std::size_t>> order;  // scratch: lower bound, primitive
   mutable std::uint64_t queries = 0;
   mutable double wall_s = 0.0;
@@ -159,20 +155,14 @@ struct ContactScene::Impl {
         d = sphere_box_distance(box.side, centre, p.sphere_radius_m, &nearest, &nearest_object);
         nearest = box_pose * nearest;
         nearest_object = box_pose * nearest_object;
+        ++queries;
       } else {
-        const fcl::Transform3d object_tf = object_pose * p.pose;
-        fcl::DistanceResultd result;  // fresh per query: a reused result keeps the old minimum
-        fcl::distance(&box, box_pose, p.geometry.get(), object_tf, separation_request, result);
-        if (!(result.min_distance > 0.0)) {  // unsigned distance says -1 (or 0) when touching
-          result = fcl::DistanceResultd();
-          fcl::distance(&box, box_pose, p.geometry.get(), object_tf, request, result);
-          ++queries;
-        }
-        d = result.min_distance;
-        nearest = result.nearest_points[0];
-        nearest_object = result.nearest_points[1];
+        const detail::SignedDistance m =
+            p.geometry->to_box(box, box_pose, object_pose * p.pose, &queries);
+        d = m.distance_m;
+        nearest = m.on_box;
+        nearest_object = m.on_object;
       }
-      ++queries;
       if (d < best) {
         best = d;
         if (on_box != nullptr) *on_box = nearest;
@@ -219,16 +209,6 @@ ContactScene::ContactScene(const objects::ObjectSpec& object, const kin::HandGeo
   m.distal_box = std::make_shared<fcl::Boxd>(hand.a3_m, hand.distal_thickness_m, hand.link_width_m);
   m.proximal_offset = link_box_offset(hand.a2_m);
   m.distal_offset = link_box_offset(hand.a3_m);
-  m.request.enable_nearest_points = true;
-  m.request.enable_signed_distance = true;
-  m.request.gjk_solver_type = fcl::GST_LIBCCD;
-  // Separated pairs: libccd's GJK with FCL's default tolerance (1e-6) left 4-90 um errors on
-  // box-cylinder pairs (measured); 1e-9 gives sub-micrometre distances. Penetrating pairs: EPA at
-  // 1e-9 trips an assertion inside libfcl, so the depth is asked for at the default tolerance.
-  m.separation_request = m.request;
-  m.separation_request.enable_signed_distance = false;
-  m.separation_request.enable_nearest_points = true;
-  m.separation_request.distance_tolerance = 1e-9;
 }
 
 ContactScene::~ContactScene() = default;

@@ -1,6 +1,14 @@
 // The planner's distance scene: link boxes sit where kinematics puts the links (inner face = +y
 // at half the thickness), object primitives keep the catalogue's size conventions, and signed
 // distances are exact for known gaps and penetrations.
+#include <cmath>
+#include <random>
+
+#include <fcl/geometry/shape/box.h>
+#include <fcl/geometry/shape/capsule.h>
+#include <fcl/geometry/shape/cylinder.h>
+#include <fcl/narrowphase/collision.h>
+
 #include <gtest/gtest.h>
 
 #include "fingerbench/core/kinematics.hpp"
@@ -55,7 +63,8 @@ TEST(PlannerScene, SignedDistanceToEachLinkMatchesAKnownGap) {
     const ContactScene scene(c.object, g);
     for (int finger = 1; finger <= 3; ++finger) {
       for (kin::Link link : {kin::Link::Proximal, kin::Link::Distal}) {
-        for (double gap : {0.003, 0.0005, -0.0005}) {
+        // Penetrations exercise each depth measure: the 0.25, 1 and 4 mm shrunk boxes and MPR.
+        for (double gap : {0.003, 0.0005, -0.0002, -0.0005, -0.003, -0.006}) {
           Eigen::Isometry3d pose = beyond_inner_face(g, finger, link, gap, c.half_size_y_m);
           pose.linear() = pose.linear() * c.rotation;
           const double d = scene.link_distance(finger, link, some_angles(), pose);
@@ -78,6 +87,62 @@ TEST(PlannerScene, FingerContactReportsTheNearestLinkAndWhereAlongIt) {
   EXPECT_EQ(c.link, kin::Link::Distal);
   EXPECT_NEAR(c.along_link_m, 0.5 * g.a3_m, 1e-6);
   EXPECT_NEAR(c.distance_m, 0.001, 1e-6);
+}
+
+// The rolling planner's solver probes deep, tilted penetrations; libccd's EPA aborted the process
+// on some (signed distance of a penetrating box and cylinder). Over random poses around a link,
+// every distance is finite and its sign agrees with FCL's collision test.
+TEST(PlannerScene, PenetrationsAreMeasuredWithoutAbortAndAgreeWithCollision) {
+  const kin::HandGeometry g;
+  const std::vector<objects::ObjectSpec> objects = {
+      test::tin(), test::block(),
+      test::single_primitive("capsule", objects::ShapeKind::Capsule, {0.02, 0.0, 0.06}),
+      test::single_primitive("disc", objects::ShapeKind::Cylinder, {0.03, 0.0, 0.004})};
+  const fcl::Boxd link_box(g.a2_m, g.proximal_thickness_m, g.link_width_m);
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  int penetrating = 0;
+  for (const objects::ObjectSpec& object : objects) {
+    const ContactScene scene(object, g);
+    const objects::Primitive& p = object.shapes.front();
+    std::shared_ptr<fcl::CollisionGeometryd> geometry;
+    if (p.kind == objects::ShapeKind::Box) {
+      geometry = std::make_shared<fcl::Boxd>(p.size.x(), p.size.y(), p.size.z());
+    } else if (p.kind == objects::ShapeKind::Capsule) {
+      geometry = std::make_shared<fcl::Capsuled>(p.size.x(), p.size.z());
+    } else {
+      geometry = std::make_shared<fcl::Cylinderd>(p.size.x(), p.size.z());
+    }
+    for (int trial = 0; trial < 200; ++trial) {
+      const Eigen::Quaterniond turn =
+          Eigen::Quaterniond(unit(rng), unit(rng), unit(rng), unit(rng)).normalized();
+      const Eigen::Isometry3d link = kin::link_pose(g, 1, kin::Link::Proximal, some_angles());
+      const Eigen::Vector3d inward = link.linear() * Eigen::Vector3d::UnitY();
+      Eigen::Isometry3d pose = beyond_inner_face(g, 1, kin::Link::Proximal, 0.0, 0.0);
+      pose.translate(Eigen::Vector3d(0.02 * unit(rng), 0.0, 0.01 * unit(rng)));
+      pose.linear() = turn.matrix();
+      const double reach = 0.5 * p.size.maxCoeff();
+      for (double shift = reach + 0.002; shift > reach - 0.012; shift -= 0.0005) {
+        Eigen::Isometry3d at = pose;
+        at.translation() += shift * inward;
+        const double d = scene.link_distance(1, kin::Link::Proximal, some_angles(), at);
+        ASSERT_TRUE(std::isfinite(d)) << object.name << " trial " << trial << " shift " << shift;
+        Eigen::Isometry3d box_pose = link;
+        box_pose.translate(Eigen::Vector3d(0.5 * g.a2_m, 0.0, 0.0));
+        fcl::CollisionRequestd request;
+        fcl::CollisionResultd result;
+        fcl::collide(&link_box, box_pose, geometry.get(), at, request, result);
+        // GJK's tolerance decides exact touching either way.
+        if (result.isCollision()) {
+          EXPECT_LE(d, 1e-6) << object.name << " trial " << trial << " shift " << shift;
+        } else {
+          EXPECT_GE(d, -1e-6) << object.name << " trial " << trial << " shift " << shift;
+        }
+        penetrating += d < -0.004 ? 1 : 0;  // past the largest shrink radius: MPR's depth
+      }
+    }
+  }
+  EXPECT_GT(penetrating, 100);  // the sweep did reach beyond every shrink radius
 }
 
 TEST(PlannerScene, SizeScaleGrowsTheObjectAboutItsOrigin) {
