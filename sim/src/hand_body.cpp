@@ -32,6 +32,8 @@ constexpr double kAbsoluteDistalRatio =
     1.0 / (1.0 / kin::kProximalRatio + 1.0 / kin::kDistalRelativeRatio);
 constexpr double kCountsPerRadDistalAbs =
     kin::kCountsPerRev * kAbsoluteDistalRatio / (2.0 * std::numbers::pi);
+constexpr double kCountsPerRadProximal =
+    kin::kCountsPerRev * kin::kProximalRatio / (2.0 * std::numbers::pi);
 
 Eigen::Vector3d box_inertia(double mass, const Eigen::Vector3d& full) {
   const Eigen::Vector3d s = full.cwiseProduct(full);
@@ -96,7 +98,7 @@ void servo(btMultiBodyJointMotor* m, double error, double speed_gain, double max
   m->setMaxAppliedImpulse(std::max(0.0, max_torque) * dt);
 }
 
-// A P loop whose torque saturates at the limit (the spread and the distal after breakaway).
+// A P loop whose torque saturates at the limit (the spread).
 double p_torque(double error, double stiffness, double limit) {
   return std::min(limit, stiffness * std::abs(error));
 }
@@ -475,12 +477,7 @@ HandBody::PidOutput HandBody::pid(FingerState& f, double error, double dt_s) {
 void HandBody::drive_proximal(int finger, FingerState& f, double error, double dt_s) {
   const FingerDriveConfig& d = config_.drive;
   const PidOutput u = pid(f, error, dt_s);
-  // The joint speed low-passed over kStallFilterS: a finger pressed on the object jitters at a
-  // few centiradians per second from step to step, but does not advance.
-  const double alpha = dt_s / (kStallFilterS + dt_s);
-  f.filtered_speed_rad_s +=
-      alpha * (mb_->getJointVel(proximal_link(finger)) - f.filtered_speed_rad_s);
-  const double speed = f.filtered_speed_rad_s;
+  const double speed = f.filtered_speed_rad_s;  // low-passed in drive_finger
   btMultiBodyJointMotor* m = proximal_motor_[index(finger)];
   // A saturated puck stalled on the object is a torque source at its limit (MT): applied as a
   // joint torque, it is exact whatever the solver's iterations (a velocity row with the limit as
@@ -529,11 +526,26 @@ void HandBody::drive_finger(int finger, double dt_s) {
   const std::int32_t counts = target_counts_[k];
   const double q2 = mb_->getJointPos(proximal_link(finger));
   const double q3 = mb_->getJointPos(distal_link(finger));
-  const double q2_target = std::clamp(kin::proximal_rad(counts), 0.0, kin::kProximalMaxRad);
-  if (f.broken_away && q2_target < q2) f.broken_away = false;  // motor opened: clutch re-engages
+  // The joint speed low-passed over kStallFilterS: a finger pressed on the object jitters at a
+  // few centiradians per second from step to step, but does not advance.
+  const double alpha = dt_s / (kStallFilterS + dt_s);
+  f.filtered_speed_rad_s +=
+      alpha * (mb_->getJointVel(proximal_link(finger)) - f.filtered_speed_rad_s);
+  // After breakaway the motor's counts follow the distal's absolute angle (93.75:1, reference
+  // 1.4) and the puck's PID acts on them as before (its gains stated at the proximal joint):
+  // error = (target - counts) / proximal counts per rad, continuous at the breakaway. Not
+  // clamped to the distal's range: a distal at its stop leaves the motor short of its target.
+  const double motor_error = (counts - (q2 + q3) * kCountsPerRadDistalAbs) / kCountsPerRadProximal;
+  const double q3_target =
+      std::clamp(counts / kCountsPerRadDistalAbs - q2, 0.0, kin::kDistalMaxRad);
+  // The clutch re-engages when the motor drives open (the worm screws its gear back against the
+  // Belleville washers, reference 1.2), not when the host merely stops it short of the proximal.
+  if (f.broken_away &&
+      motor_error + (d.integral_time_s > 0.0 ? f.integral_rad_s / d.integral_time_s : 0.0) < 0.0)
+    f.broken_away = false;
 
   if (!f.broken_away) {
-    const double error = q2_target - q2;
+    const double error = std::clamp(kin::proximal_rad(counts), 0.0, kin::kProximalMaxRad) - q2;
     drive_proximal(finger, f, error, dt_s);
     hold_worm(k, error >= 0.0 ? WormHold::AgainstOpening : WormHold::AgainstClosing, q2, dt_s);
     distal_motor_[k]->setVelocityTarget(0.0, 1.0);
@@ -543,21 +555,23 @@ void HandBody::drive_finger(int finger, double dt_s) {
   }
   // The proximal gear slips on the worm shaft: the clutch, not the worm, holds it (below).
   hold_worm(k, WormHold::Released, q2, dt_s);
-  // Broken away: the slipping clutch presses the proximal with the breakaway torque; the motor
-  // runs on and drives the distal (absolute angle = counts / 93.75:1).
-  f.integral_rad_s = 0.0;
-  f.explicit_torque_nm = 0.0;
-  servo(proximal_motor_[k], q2_target - q2, d.speed_gain_per_s, d.max_speed_rad_s,
-        p_torque(q2_target - q2, d.stiffness_nm_per_rad,
-                 std::min(f.applied_torque_limit_nm, d.breakaway_torque_nm)),
-        dt_s);
-  const double q3_target =
-      std::clamp(counts / kCountsPerRadDistalAbs - q2, 0.0, kin::kDistalMaxRad);
-  const double distal_torque =
-      d.distal_torque_ratio * std::max(0.0, f.applied_torque_limit_nm - d.breakaway_torque_nm);
+  // Broken away: the motor's torque u presses the proximal through the clutch, which passes at
+  // most the breakaway torque; the rest drives the distal through its own worm.
+  const PidOutput u = pid(f, motor_error, dt_s);
+  const double clutch_nm = std::clamp(u.torque_nm, 0.0, d.breakaway_torque_nm);
+  btMultiBodyJointMotor* m = proximal_motor_[k];
+  if (clutch_nm >= d.breakaway_torque_nm * (1.0 - 1e-9) &&
+      std::abs(f.filtered_speed_rad_s) < kStallSpeedRadS) {
+    // The slipping clutch on a stalled proximal is a torque source, as a saturated puck is.
+    mb_->addJointTorque(proximal_link(finger), clutch_nm);
+    f.explicit_torque_nm = clutch_nm;
+    servo(m, 0.0, 0.0, 0.0, 0.0, dt_s);
+  } else {
+    f.explicit_torque_nm = 0.0;
+    servo(m, motor_error, d.speed_gain_per_s, d.max_speed_rad_s, clutch_nm, dt_s);
+  }
   servo(distal_motor_[k], q3_target - q3, d.speed_gain_per_s, d.max_speed_rad_s,
-        p_torque(q3_target - q3, d.stiffness_nm_per_rad * d.distal_torque_ratio, distal_torque),
-        dt_s);
+        d.distal_torque_ratio * std::max(0.0, u.torque_nm - d.breakaway_torque_nm), dt_s);
   coupling_[k]->setMaxAppliedImpulse(0.0);
 }
 

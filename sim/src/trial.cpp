@@ -223,12 +223,17 @@ TrialResult run_trial(const TrialRequest& request) {
   // The host reads where the fingers stalled and streams the plan from there, each finger's
   // target close_overshoot_counts past its contact, so that the saturated pucks keep squeezing
   // with their limits (grasp-physics.md section 1.4, step 5) and the planner's errors eat into
-  // that margin.
+  // that margin. A finger that broke away (a host sees it as OWD does, P - 2.5 JP > 9500, in
+  // barrett-hand.md section 1.2) keeps its close target: its counts are its motor's, which then
+  // follow the distal (section 1.4), and a free distal would close a band's worth and let the
+  // puck stop pushing, while at CT the clutch keeps the proximal pressed with the breakaway torque.
   const core::MotorCounts stalled = hand.positions();
   const auto overshoot = static_cast<std::int32_t>(s.grasp.overshoot_counts(s.hand));
   for (int f = 0; f < core::kFingerCount; ++f) {
     const auto i = static_cast<std::size_t>(f);
-    target[i] = std::min(stalled[i] + overshoot, kin::kCloseTargetCounts);
+    target[i] = scene.hand().broken_away(f + 1)
+                    ? kin::kCloseTargetCounts
+                    : std::min(stalled[i] + overshoot, kin::kCloseTargetCounts);
   }
   hand.command_positions(target);
   // Let the fingers settle on the new targets, so that the policy's first frame (its reference

@@ -117,6 +117,40 @@ TEST(PhysicsGrasp, TorqueSwitchLetsTheDistalWrapAfterBreakaway) {
   }
 }
 
+// Just above the breakaway torque (the grip-monotone check's 1.63 N*m against 1.5), a retarget
+// after the lift to each motor's counts as read plus the proportional band at the ceiling keeps
+// every finger squeezing on the tin (whose distals are blocked): a broken-away finger's counts are
+// its motor's, which follow the distal, and the puck's PID acts on them, not on the proximal.
+TEST(PhysicsGrasp, AGraspAboveTheBreakawayTorqueKeepsSqueezingAfterTheLiftsRetarget) {
+  constexpr double kLift = 0.05;
+  const FingerDriveConfig drive;
+  const double limit = drive.breakaway_torque_nm * 1.63 / 1.5;
+  Scene scene(tin_scene(0.5));
+  close_hand(scene, limit);
+  const double z0 = scene.object_pose().translation().z();
+  scene.hand().move_wrist_by(Eigen::Vector3d(0.0, 0.0, kLift), 0.05);
+  scene.step_until(scene.time_s() + 1.4);
+  int broken = 0;
+  for (int f = 1; f <= core::kFingerCount; ++f) broken += scene.hand().broken_away(f) ? 1 : 0;
+  ASSERT_GT(broken, 0) << "no finger broke away at " << limit << " N*m";
+
+  core::MotorCounts target = scene.hand().motor_counts();
+  const std::int32_t band =
+      core::kinematics::proximal_counts(drive.max_torque_limit_nm / drive.stiffness_nm_per_rad);
+  for (int f = 0; f < core::kFingerCount; ++f) target[static_cast<std::size_t>(f)] += band;
+  scene.hand().command_counts(target);
+  scene.step_until(scene.time_s() + 1.5);
+
+  for (int f = 1; f <= core::kFingerCount; ++f) {
+    ASSERT_TRUE(scene.finger_touching(f)) << "finger " << f;
+    const bool slipped = scene.hand().broken_away(f);
+    EXPECT_NEAR(scene.hand().proximal_drive_torque_nm(f),
+                slipped ? drive.breakaway_torque_nm : limit, 1e-6)
+        << "finger " << f << (slipped ? " (broken away)" : "");
+  }
+  EXPECT_NEAR(scene.object_pose().translation().z() - z0, kLift, 0.002) << "held through the lift";
+}
+
 // The puck is a PID clamped at MT: with the finger stalled on the object, a raise of the limit is
 // a raise of the squeeze, one for one, and no motion (PAPER:80).
 TEST(PhysicsDrive, RaisingTheLimitOfAStalledFingerRaisesItsSqueezeNotItsAngle) {
