@@ -28,6 +28,23 @@ TEST(PhysicsChecks, CoulombFailsWhenTheObjectIsHeavierThanItsGoalSays) {
   EXPECT_TRUE(any_failure_mentions(r, "tin mu 0.50")) << r.measured_text;
 }
 
+// The wooden block at mu 0.8 wedges between the fingers: with the worm's lock on (the check's
+// back-drivable drive overridden) it is held even at the feather touch, so the bisection finds no
+// boundary; with the check's own back-drivable drive the motors' squeeze decides and it does.
+TEST(PhysicsChecks, CoulombBisectsTheSqueezeNotTheWormOnAWedgedObject) {
+  const Overrides wedged = {{"object", "wooden-block"}, {"object.friction", "0.8"}};
+  const CheckResult own = run_tiny("coulomb", wedged);
+  EXPECT_TRUE(own.error.empty()) << own.error;
+  EXPECT_FALSE(any_failure_mentions(own, "held even at the feather touch")) << own.measured_text;
+  EXPECT_FALSE(any_failure_mentions(own, "never holds")) << own.measured_text;
+
+  Overrides worm_locked = wedged;
+  worm_locked.emplace_back("hand.worm_holding_torque_nm", "10");
+  const CheckResult locked = run_tiny("coulomb", worm_locked);
+  EXPECT_TRUE(any_failure_mentions(locked, "held even at the feather touch"))
+      << locked.measured_text;
+}
+
 TEST(PhysicsChecks, GraspableFailsOnAFrictionlessObject) {
   const CheckResult r = run_tiny("graspable", {{"object.friction", "0.02"}});
   EXPECT_TRUE(r.error.empty()) << r.error;

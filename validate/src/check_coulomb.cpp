@@ -1,13 +1,21 @@
 // coulomb: the lightest squeeze that holds an object still must be what Coulomb's law asks of the
 // contacts the grasp actually has. Per object and friction, a hold-only trial (torque-limited
-// fingers, worm-locked) is run at grasp torques bisected (in log space) between a feather
-// touch and the drive's ceiling for the lightest that holds 5 s. At that grasp, the contacts'
-// Coulomb capacity is sum_i Fn_i (mu cos(beta_i) + sin(beta_i)) (grasp-physics.md section 4),
-// from Bullet's manifolds (fingers and palm). A grasp at the verge of slipping has capacity = m g,
-// so measured = capacity / (m g) = sum(N) / (m g / mu_eff): 1 when the simulator obeys Coulomb,
-// < 1 when it holds with less than the law allows, > 1 when it needs more. Goal 1 within 10 %.
-// Also reported, as engine grasp benchmarks do (MotrixSim): mu_crit = m g / sum(N) at a fixed
-// squeeze (the drive's ceiling), with and without the direction correction.
+// fingers) is run at grasp torques bisected (in log space) between a feather touch and the
+// drive's ceiling for the lightest that holds 5 s. At that grasp, the contacts' Coulomb capacity
+// is sum_i Fn_i (mu cos(beta_i) + sin(beta_i)) (grasp-physics.md section 4), from Bullet's
+// manifolds (fingers and palm). A grasp at the verge of slipping has capacity = m g, so measured
+// = capacity / (m g) = sum(N) / (m g / mu_eff): 1 when the simulator obeys Coulomb, < 1 when it
+// holds with less than the law allows, > 1 when it needs more. Goal 1 within 10 %. Also
+// reported, as engine grasp benchmarks do (MotrixSim): mu_crit = m g / sum(N) at a fixed squeeze
+// (the drive's ceiling), with and without the direction correction.
+//
+// The drive is back-drivable in this check (hand.worm_holding_torque_nm = 0). The question is the
+// contact law, friction cone against squeeze, so the squeeze must be the motors' alone. With the
+// worm's lock, an object that wedges between the fingers pushes them open against the worm,
+// which then carries the load at any motor torque (five catalogue objects were held at the
+// feather touch) and the bisection finds no boundary. Bisecting on the load with the worm on
+// would not isolate the law either: the wedged contacts' normal forces are then set by the load
+// and the worm, not by a squeeze the check knows.
 #include <algorithm>
 #include <cmath>
 
@@ -29,6 +37,8 @@ constexpr double kTolerance = 0.10;
 // The bisection's lower end: a touch far below any holding squeeze of the catalogue's objects. An
 // object held even there is not held by its squeeze (the check says so).
 constexpr double kFeatherTorqueNm = 0.005;
+// A back-drivable drive (see the top): the motors alone set the squeeze.
+constexpr double kWormHoldingTorqueNm = 0.0;
 
 struct CoulombCase {
   std::string object;
@@ -64,6 +74,7 @@ Overrides case_overrides(const CoulombCase& c, double torque_nm) {
   Overrides o = default_presentation(c.object);
   o.emplace_back("object.friction", fmt(c.mu, 4));
   o.emplace_back("hand.grasp_torque_nm", fmt(torque_nm, 6));
+  o.emplace_back("hand.worm_holding_torque_nm", fmt(kWormHoldingTorqueNm, 1));
   return o;
 }
 
@@ -174,7 +185,8 @@ CheckResult check_coulomb(const CheckContext& ctx) {
   CheckResult r;
   r.goal = 1.0;
   r.tolerance = kTolerance;
-  r.goal_text = "1.00 +- 0.10 x (sum N at the lightest holding squeeze / m g / mu_eff)";
+  r.goal_text =
+      "1.00 +- 0.10 x (sum N at the lightest holding squeeze / m g / mu_eff), back-drivable drive";
   r.figure.kind = "points";
   r.figure.title = "Lightest holding squeeze vs Coulomb (direction-corrected)";
   r.figure.xlabel = "object";
@@ -259,7 +271,8 @@ CheckResult check_coulomb(const CheckContext& ctx) {
                {"hold_s", kHoldS},
                {"held_slip_mm", kHeldSlipMm},
                {"bisection_steps", steps},
-               {"feather_torque_nm", kFeatherTorqueNm}};
+               {"feather_torque_nm", kFeatherTorqueNm},
+               {"worm_holding_torque_nm", kWormHoldingTorqueNm}};
   r.passed = r.failures.empty();
   const std::size_t failing = r.failures.size();
   const auto never = static_cast<std::size_t>(std::count_if(
