@@ -16,6 +16,9 @@
 // feather touch) and the bisection finds no boundary. Bisecting on the load with the worm on
 // would not isolate the law either: the wedged contacts' normal forces are then set by the load
 // and the worm, not by a squeeze the check knows.
+// For the same reason the torque limit is continuous here (hand.torque_units_per_nm = 0): the
+// puck's MT comes in 6.25 mN*m units (160 per N*m), and the lightest holding grasps are 2-30
+// units, so bisecting in units knew each ratio only to 3-50 % (held and not held one unit apart).
 #include <algorithm>
 #include <cmath>
 
@@ -37,8 +40,10 @@ constexpr double kTolerance = 0.10;
 // The bisection's lower end: a touch far below any holding squeeze of the catalogue's objects. An
 // object held even there is not held by its squeeze (the check says so).
 constexpr double kFeatherTorqueNm = 0.005;
-// A back-drivable drive (see the top): the motors alone set the squeeze.
+// A back-drivable drive with a continuous torque limit (see the top): the motors alone set the
+// squeeze, at the bisection's resolution rather than the puck's.
 constexpr double kWormHoldingTorqueNm = 0.0;
+constexpr double kTorqueUnitsPerNm = 0.0;
 
 struct CoulombCase {
   std::string object;
@@ -75,6 +80,7 @@ Overrides case_overrides(const CoulombCase& c, double torque_nm) {
   o.emplace_back("object.friction", fmt(c.mu, 4));
   o.emplace_back("hand.grasp_torque_nm", fmt(torque_nm, 6));
   o.emplace_back("hand.worm_holding_torque_nm", fmt(kWormHoldingTorqueNm, 1));
+  o.emplace_back("hand.torque_units_per_nm", fmt(kTorqueUnitsPerNm, 1));
   return o;
 }
 
@@ -186,7 +192,8 @@ CheckResult check_coulomb(const CheckContext& ctx) {
   r.goal = 1.0;
   r.tolerance = kTolerance;
   r.goal_text =
-      "1.00 +- 0.10 x (sum N at the lightest holding squeeze / m g / mu_eff), back-drivable drive";
+      "1.00 +- 0.10 x (sum N at the lightest holding squeeze / m g / mu_eff), back-drivable drive, "
+      "continuous torque";
   r.figure.kind = "points";
   r.figure.title = "Lightest holding squeeze vs Coulomb (direction-corrected)";
   r.figure.xlabel = "object";
@@ -272,7 +279,8 @@ CheckResult check_coulomb(const CheckContext& ctx) {
                {"held_slip_mm", kHeldSlipMm},
                {"bisection_steps", steps},
                {"feather_torque_nm", kFeatherTorqueNm},
-               {"worm_holding_torque_nm", kWormHoldingTorqueNm}};
+               {"worm_holding_torque_nm", kWormHoldingTorqueNm},
+               {"torque_units_per_nm", kTorqueUnitsPerNm}};
   r.passed = r.failures.empty();
   const std::size_t failing = r.failures.size();
   const auto never = static_cast<std::size_t>(std::count_if(

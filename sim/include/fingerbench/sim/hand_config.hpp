@@ -69,9 +69,10 @@ struct FingerDriveConfig {
   // TorqueSwitch (FS 1.2): the proximal link is blocked (in contact) and the drive torque exceeds
   // breakaway_torque_nm for breakaway_hold_s -> the proximal clutch slips: it keeps pressing with
   // the breakaway torque while the distal, driven by the same motor through its own worm, closes
-  // with (limit - breakaway) * distal_torque_ratio. Opening the motor past the proximal's angle
-  // re-engages the clutch. Barrett does not publish the
-  // breakaway torque; 1.5 N*m keeps the usual grasp torques (0.3-1.2 N*m) below it (estimate).
+  // with (limit - breakaway) * distal_torque_ratio; the counts are then the motor's, following
+  // the distal. The motor driving open (PID output < 0) re-engages the clutch. Barrett does not
+  // publish the breakaway torque; 1.5 N*m keeps the usual grasp torques (0.3-1.2 N*m) below it
+  // (estimate).
   bool torque_switch = true;
   double breakaway_torque_nm = 1.5;
   double breakaway_hold_s = 0.02;
