@@ -1,26 +1,50 @@
-# The main job (README): the paper's three objects and two more everyday objects, three
-# frictions, two masses, every policy, three seeds shared by every cell (common random numbers:
-# the policies meet identical sensor noise and planner errors).
-#   5 objects x 3 frictions x 2 masses x 5 policies x 3 seeds = 450 trials.
-# Each object is presented as its paper scenario does (scenarios/paper-*.yaml say why): the ball
-# on a 20 mm stand with F1/F2 opposite F3 (spread 0), the box from above on a 40 mm pedestal, the
-# standing objects from the side on the table.
+# The main job (README): how far each policy carries an object as the planner's error and the
+# path length grow.
+#
+# Planner error: a bias of planner.bias_counts added to each finger's count at every 1 mm planned
+# step, so it accumulates along the path (planner.hpp, PlannerErrorModel). Negative opens the
+# fingers: after the lift each finger is retargeted a squeeze margin of ~980 counts past where it
+# stalled (grasp.close_overshoot_counts: the drive's proportional band at its ceiling), and the
+# bias eats into that margin at |bias| counts per mm moved. Levels 0, -40, -80, -160 counts per
+# mm use up 0, 4, 8 and 16 % of the margin per mm (at ~1.7 um of fingertip travel per count: 0,
+# 70, 140 and 270 um of opening per mm moved); -160 spends the whole margin over the 6 mm path.
+# No planner noise (planner.noise_counts 0), so the zero level is the exact planner.
+#
+# Path length: path.translate_m across the hand towards F1/F2 (palm -y, the planner's default
+# direction), 2, 4 and 6 mm in 1 mm planned steps: the nominal planner reaches 6 mm with all
+# three objects (the box's plan ends at step 7, no rolling solution; the wooden block's at step 5,
+# F3's contact past its fingertip). path.steps only sets how slowly the path is executed: 30
+# frames (1 s at 30 Hz) per mm for every length, about the pace of the paper's tin task (30 mm in
+# 28 s), so length and speed are not confounded.
+#
+# Objects: the paper's three, presented as their paper scenarios do (scenarios/paper-*.yaml say
+# why): the tin from the side on the table, the ball on a 20 mm stand with F1/F2 opposite F3
+# (spread 0), the box from above on a 40 mm pedestal; each at its catalogue mass and friction
+# (0.5, 0.5, 0.6). The soda can and wooden block, the friction axis (0.3/0.5/0.8) and the mass
+# axis of the old default are left out to keep the main job under 6 minutes on 2 cores: one
+# object at one friction is 4 x 3 x 5 x 3 = 180 trials, about 1 CPU-second each with the stop
+# re-runs.
+#   3 objects x 4 errors x 3 lengths x 5 policies x 3 seeds = 540 trials.
+# Three seeds shared by every cell (common random numbers: the policies meet identical sensor
+# noise).
 name: default
 scenario: default
 seed: 2026
 seeds: 3
 base:
   sensor.noise_std_kpa: 0.3
-  planner.bias_counts: -20
+  planner.noise_counts: 0
 axes:
   - zip:
-      object: [tin, plastic-ball, box-lead-ball, soda-can, wooden-block]
-      hand.presentation: [side, side, top, side, side]
-      hand.spread_deg: [0, 0, 0, 0, 0]
-      table.half_extent_m: [0.5, 0.01, 0.02, 0.5, 0.5]
-      table.thickness_m: [0.05, 0.2, 0.2, 0.05, 0.05]
+      object: [tin, plastic-ball, box-lead-ball]
+      hand.presentation: [side, side, top]
+      hand.spread_deg: [0, 0, 0]
+      table.half_extent_m: [0.5, 0.01, 0.02]
+      table.thickness_m: [0.05, 0.2, 0.2]
   - grid:
-      object.friction: [0.3, 0.5, 0.8]
-      object.mass: [0.15, 0.35]
+      planner.bias_counts: [0, -40, -80, -160]
+  - zip:
+      path.translate_m: [[0, -0.002, 0], [0, -0.004, 0], [0, -0.006, 0]]
+      path.steps: [60, 120, 180]
   - grid:
       policy: [open-loop, paper, squeeze, pi, rebaseline]

@@ -168,6 +168,63 @@ std::string rate(const Proportion& p) {
          fixed(100.0 * p.high, 1) + "]";
 }
 
+// The first section: the rates against the swept planner error and path length.
+constexpr const char* kOutcomeAxesTitle = "Outcomes against planner error and path length";
+
+std::string axis_caption(const OutcomeAxes& a) {
+  std::string text =
+      "Success, stop and drop rates per policy against each axis, pooled over every other axis "
+      "and the seeds; 95 % Wilson intervals; n excludes errors. The same rates are in "
+      "outcome_axes.json.";
+  for (const auto& note : a.notes) text += " Not shown: " + note + ".";
+  return text;
+}
+
+std::vector<std::string> axis_header(const std::string& level) {
+  return {"policy",           level,   "n", "success % [95 % CI]", "stop % [95 % CI]",
+          "drop % [95 % CI]", "errors"};
+}
+
+std::vector<std::vector<std::string>> axis_rows(const std::vector<AxisRate>& rates,
+                                                bool numeric_level) {
+  std::vector<std::vector<std::string>> rows;
+  for (const auto& r : rates) {
+    char value[32];
+    std::snprintf(value, sizeof value, "%g", r.value);
+    rows.push_back({r.policy, numeric_level ? std::string(value) : r.level,
+                    std::to_string(r.trials), rate(r.success), rate(r.stop), rate(r.drop),
+                    std::to_string(r.errors)});
+  }
+  return rows;
+}
+
+// The tables of the first section: (title, header, rows), one per axis and the baseline.
+struct AxisTable {
+  std::string title;
+  std::vector<std::string> header;
+  std::vector<std::vector<std::string>> rows;
+};
+
+std::vector<AxisTable> axis_tables(const OutcomeAxes& a) {
+  std::vector<AxisTable> tables;
+  for (const auto& axis : a.axes) {
+    tables.push_back(
+        {"By " + axis_title(axis), axis_header(axis.unit), axis_rows(axis.rates, true)});
+  }
+  if (!a.baseline.empty()) {
+    tables.push_back(
+        {"At " + a.baseline.front().level, axis_header("cell"), axis_rows(a.baseline, false)});
+  }
+  return tables;
+}
+
+const Plot* outcome_axes_plot(const std::vector<Plot>& plots) {
+  const auto it = std::find_if(plots.begin(), plots.end(), [](const Plot& p) {
+    return p.file == "plots/" + std::string(kOutcomeAxesPlot);
+  });
+  return it == plots.end() ? nullptr : &*it;
+}
+
 std::vector<std::string> group_header(bool detailed) {
   std::vector<std::string> h{"policy"};
   if (detailed) {
@@ -436,6 +493,7 @@ ReportData compute_report(const std::filesystem::path& db_path) {
     }
   }
   add_stop_quality(db, policies, objects, d);
+  d.outcome_axes = outcome_rates_by_axis(db, d.identity.swept_keys);
   return d;
 }
 
@@ -450,7 +508,20 @@ std::string report_markdown(const ReportData& d, const std::vector<Plot>& plots,
     }
     out << ".\n\n";
   }
-  out << kDefinitions << "\n\n## By policy\n\n"
+  out << kDefinitions << "\n\n## " << kOutcomeAxesTitle << "\n\n";
+  const Plot* axes_plot = outcome_axes_plot(plots);
+  if (!d.outcome_axes.skip_reason.empty()) {
+    out << "No figure: " << d.outcome_axes.skip_reason << ".\n";
+  } else {
+    if (axes_plot != nullptr) {
+      out << "![" << axes_plot->title << "](" << axes_plot->file << ")\n\n";
+    }
+    out << axis_caption(d.outcome_axes) << "\n";
+    for (const auto& t : axis_tables(d.outcome_axes)) {
+      out << "\n### " << t.title << "\n\n" << markdown_table(t.header, t.rows, {"policy", "cell"});
+    }
+  }
+  out << "\n## By policy\n\n"
       << markdown_table(group_header(false), group_rows(d.by_policy, false))
       << "\n## By policy, object and friction\n\n"
       << markdown_table(group_header(true), group_rows(d.by_policy_object_friction, true));
@@ -470,6 +541,7 @@ std::string report_markdown(const ReportData& d, const std::vector<Plot>& plots,
   if (!plots.empty()) {
     out << "\n## Plots\n";
     for (const auto& p : plots) {
+      if (&p == axes_plot) continue;
       out << "\n### " << p.title << "\n\n![" << p.title << "](" << p.file << ")\n\n"
           << p.caption << "\n";
     }
@@ -500,7 +572,21 @@ std::string report_html(const ReportData& d, const std::vector<Plot>& plots,
          "th:first-child,td:first-child{text-align:left}\nthead{background:#eee}\n"
          "img{max-width:100%;border:1px solid #ddd}\n</style>\n</head>\n<body>\n<h1>"
       << title << "</h1>\n<p>" << summary << "</p>\n<p>" << html_escape(kDefinitions)
-      << "</p>\n<h2>By policy</h2>\n"
+      << "</p>\n<h2>" << kOutcomeAxesTitle << "</h2>\n";
+  const Plot* axes_plot = outcome_axes_plot(plots);
+  if (!d.outcome_axes.skip_reason.empty()) {
+    out << "<p>No figure: " << html_escape(d.outcome_axes.skip_reason) << ".</p>\n";
+  } else {
+    if (axes_plot != nullptr) {
+      out << "<figure><img src=\"" << html_escape(axes_plot->file) << "\" alt=\""
+          << html_escape(axes_plot->title) << "\"></figure>\n";
+    }
+    out << "<p>" << html_escape(axis_caption(d.outcome_axes)) << "</p>\n";
+    for (const auto& t : axis_tables(d.outcome_axes)) {
+      out << "<h3>" << html_escape(t.title) << "</h3>\n" << html_table(t.header, t.rows);
+    }
+  }
+  out << "<h2>By policy</h2>\n"
       << html_table(group_header(false), group_rows(d.by_policy, false))
       << "<h2>By policy, object and friction</h2>\n"
       << html_table(group_header(true), group_rows(d.by_policy_object_friction, true));
@@ -522,6 +608,7 @@ std::string report_html(const ReportData& d, const std::vector<Plot>& plots,
   if (!plots.empty()) {
     out << "<h2>Plots</h2>\n";
     for (const auto& p : plots) {
+      if (&p == axes_plot) continue;
       out << "<h3>" << html_escape(p.title) << "</h3>\n<figure><img src=\"" << html_escape(p.file)
           << "\" alt=\"" << html_escape(p.title) << "\"><figcaption>" << html_escape(p.caption)
           << "</figcaption></figure>\n";
@@ -545,6 +632,8 @@ ReportData write_report(const std::filesystem::path& db, const std::filesystem::
                         ReportOptions& options) {
   const auto data = compute_report(db);  // fails before anything is written on a bad database
   std::filesystem::create_directories(out_dir);
+  const auto axes_json = out_dir / "outcome_axes.json";
+  io::write_text_file_atomically(axes_json, to_json(data.outcome_axes).dump(1) + "\n");
   std::vector<Plot> plots;
   if (options.plots) {
     const auto script = options.script.empty() ? default_plot_script() : options.script;
@@ -552,7 +641,8 @@ ReportData write_report(const std::filesystem::path& db, const std::filesystem::
     const auto manifest = plot_dir / "plots.json";
     std::filesystem::create_directories(plot_dir);
     const int status = run_program({options.python.string(), script.string(), db.string(), "--out",
-                                    plot_dir.string(), "--manifest", manifest.string()});
+                                    plot_dir.string(), "--manifest", manifest.string(),
+                                    "--outcome-axes", axes_json.string()});
     if (status == 0) {
       plots = read_manifest(manifest);
     } else {

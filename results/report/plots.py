@@ -2,10 +2,15 @@
 """Plots of a fingerbench results database (schema: results/README.md) or of its CSV export.
 
     /usr/bin/python3 results/report/plots.py results/NAME.sqlite --out DIR [--manifest DIR/plots.json]
+        [--outcome-axes REPORT/outcome_axes.json]
     /usr/bin/python3 results/report/plots.py results/NAME.csv --out DIR
 
 Writes PNGs into DIR and, with --manifest, a JSON list of {file, title, caption} that
 `fingerbench report` embeds:
+  outcome_rates_by_axis.png  success, stop and drop rate (95 % Wilson intervals) per policy against
+                           the swept planner error and path length, from the rates that
+                           `fingerbench report` computed (--outcome-axes); none when it found
+                           neither axis
   success_vs_friction.png  success rate (95 % Wilson interval) against friction, one line per policy
   slip_by_policy.png       distribution of slip per policy (box plot, points beyond the whiskers)
   stop_quality.png         justified, unjustified and not evaluated stops per policy
@@ -163,6 +168,54 @@ def ordered(values):
             seen.append(v)
     return seen
 
+OUTCOMES = (("success", "success rate"), ("stop", "stop rate"), ("drop", "drop rate"))
+
+
+def plot_outcome_axes(path, out):
+    """Rows: success, stop, drop; one column per axis found; a line per policy."""
+    with open(path) as f:
+        rates = json.load(f)
+    axes = rates.get("axes", [])
+    if not axes:
+        return
+    fig, grid = plt.subplots(len(OUTCOMES), len(axes), figsize=(5.5 * len(axes), 9),
+                             squeeze=False, sharey=True)
+    for column, axis in enumerate(axes):
+        policies = ordered(r["policy"] for r in axis["rates"])
+        levels = axis["levels"]
+        span = (max(levels) - min(levels)) or 1.0
+        for row, (outcome, label) in enumerate(OUTCOMES):
+            ax = grid[row][column]
+            for k, policy in enumerate(policies):
+                points = [r for r in axis["rates"] if r["policy"] == policy and r["trials"] > 0]
+                if not points:
+                    continue
+                shift = (k - (len(policies) - 1) / 2.0) * 0.012 * span  # keeps policies apart
+                est = np.array([r[outcome]["estimate"] for r in points])
+                low = np.maximum(0.0, est - np.array([r[outcome]["low"] for r in points]))
+                high = np.maximum(0.0, np.array([r[outcome]["high"] for r in points]) - est)
+                ax.errorbar([r["value"] + shift for r in points], est, yerr=[low, high],
+                            marker="o", capsize=3, label=policy)
+            ax.set_xticks(levels, ["%g" % v for v in levels])
+            if max(levels) <= 0:
+                ax.invert_xaxis()  # the error grows to the right
+            ax.set_ylim(-0.02, 1.02)
+            ax.grid(alpha=0.3)
+            if column == 0:
+                ax.set_ylabel(label)
+            if row == len(OUTCOMES) - 1:
+                ax.set_xlabel(axis["title"])
+            if row == 0:
+                ax.set_title("against " + axis["role"])
+    grid[0][0].legend(title="policy", fontsize=8)
+    fig.tight_layout()
+    notes = "".join(" Not shown: %s." % n for n in rates.get("notes", []))
+    out.save(fig, "outcome_rates_by_axis.png",
+             "Success, stop and drop against " + " and ".join(a["role"] for a in axes),
+             "Fraction of trials per policy that completed, stopped or dropped the object, "
+             "against each swept axis, pooled over every other axis and the seeds; bars are 95 % "
+             "Wilson intervals (policies slightly offset in x)." + notes)
+
 
 def plot_success_vs_friction(t, out):
     by = {}
@@ -306,10 +359,15 @@ def main(argv):
     parser.add_argument("input", help="results database (.sqlite) or CSV export (.csv)")
     parser.add_argument("--out", required=True, help="directory for the PNG files")
     parser.add_argument("--manifest", help="write the list of plots as JSON here")
+    parser.add_argument("--outcome-axes",
+                        help="the rates against planner error and path length (outcome_axes.json "
+                             "of `fingerbench report`): drawn first")
     args = parser.parse_args(argv)
     os.makedirs(args.out, exist_ok=True)
     t = load_csv(args.input) if args.input.endswith(".csv") else load_database(args.input)
     out = Output(args.out)
+    if args.outcome_axes:
+        plot_outcome_axes(args.outcome_axes, out)
     if t.rows:
         plot_success_vs_friction(t, out)
         plot_slip(t, out)

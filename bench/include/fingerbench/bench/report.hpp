@@ -1,5 +1,7 @@
 #pragma once
-// `fingerbench report DB --out DIR`: report.md and report.html from a results database — success,
+// `fingerbench report DB --out DIR`: report.md and report.html from a results database — first
+// the success, stop and drop rates against the swept planner error and path length, with their
+// figure (report_axes.hpp; the table also as outcome_axes.json), then success,
 // stop and drop rates with 95 % Wilson intervals per policy and per policy x object x friction,
 // median slip, goal error and peak pressure, mean readjustments, stop quality (justified and
 // unjustified stops per policy and per policy x object), provenance — the PNG plots of
@@ -10,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "fingerbench/bench/report_axes.hpp"
 #include "fingerbench/bench/report_figures.hpp"
 #include "fingerbench/bench/results_store.hpp"
 #include "fingerbench/bench/stats.hpp"
@@ -71,6 +74,7 @@ struct ReportData {
   std::vector<std::string> stop_rules;                     // distinct justification rules
   // Why stops were not evaluated: distinct notes with their counts, most frequent first.
   std::vector<std::pair<std::string, int>> stop_notes;
+  OutcomeAxes outcome_axes;  // the first figure's rates
 };
 
 struct Plot {
@@ -95,9 +99,9 @@ struct ReportOptions {
   std::string figure_warning;    // out: figures left out, and why
 };
 
-// Writes DIR/report.md, DIR/report.html, DIR/plots/*.png and DIR/figures/trial-N/ (each file
-// atomically). A failing plot script or figure is not fatal: the report says so and
-// `options.plot_warning` / `options.figure_warning` hold the reason.
+// Writes DIR/report.md, DIR/report.html, DIR/outcome_axes.json, DIR/plots/*.png and
+// DIR/figures/trial-N/ (each file atomically). A failing plot script or figure is not fatal: the
+// report says so and `options.plot_warning` / `options.figure_warning` hold the reason.
 ReportData write_report(const std::filesystem::path& db, const std::filesystem::path& out_dir,
                         ReportOptions& options);
 
