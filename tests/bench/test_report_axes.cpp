@@ -174,10 +174,11 @@ TEST_F(ReportAxes, TheTableIsFirstInTheReportAndInItsJson) {
   const auto section = md.find("## Outcomes against planner error and path length");
   ASSERT_NE(section, std::string::npos) << md;
   EXPECT_LT(section, md.find("## By policy"));
-  const auto image = md.find("](plots/outcome_rates_by_axis.png)");
+  const std::string link = "](plots/outcome_rates_by_axis.png)";
+  const auto image = md.find(link);
   ASSERT_NE(image, std::string::npos) << md;
   EXPECT_LT(image, md.find("## By policy"));
-  EXPECT_EQ(md.find("outcome_rates_by_axis.png", image + 1), std::string::npos);  // drawn once
+  EXPECT_EQ(md.find("outcome_rates_by_axis.png", image + link.size()), std::string::npos);  // once
   EXPECT_TRUE(fs::exists(dir_ / "out" / "plots" / "outcome_rates_by_axis.png"));
   EXPECT_NE(md.find("| open-loop | 0 | 6 | 50.0 [18.8, 81.2] | 0.0 [0.0, 39.0] | 50.0 [18.8, "
                     "81.2] | 0 |"),
