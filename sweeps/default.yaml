@@ -6,24 +6,25 @@
 # fingers: after the lift each finger is retargeted a squeeze margin of ~980 counts past where it
 # stalled (grasp.close_overshoot_counts: the drive's proportional band at its ceiling), and the
 # bias eats into that margin at |bias| counts per mm moved. Levels 0, -40, -80, -160 counts per
-# mm use up 0, 4, 8 and 16 % of the margin per mm (at ~1.7 um of fingertip travel per count: 0,
-# 70, 140 and 270 um of opening per mm moved); -160 spends the whole margin over the 6 mm path.
-# No planner noise (planner.noise_counts 0), so the zero level is the exact planner.
+# mm use up 0, 4, 8 and 16 % of the margin per mm (at ~1.5 um of fingertip travel per count, 70 +
+# 50 mm links: 0, 60, 120 and 240 um of opening per mm moved); -160 spends the whole margin over
+# the 6 mm path. No planner noise (planner.noise_counts 0): the zero level is the exact planner.
 #
 # Path length: path.translate_m across the hand towards F1/F2 (palm -y, the planner's default
-# direction), 2, 4 and 6 mm in 1 mm planned steps: the nominal planner reaches 6 mm with all
-# three objects (the box's plan ends at step 7, no rolling solution; the wooden block's at step 5,
-# F3's contact past its fingertip). path.steps only sets how slowly the path is executed: 30
-# frames (1 s at 30 Hz) per mm for every length, about the pace of the paper's tin task (30 mm in
-# 28 s), so length and speed are not confounded.
+# direction), 2, 4 and 6 mm in 1 mm planned steps, all within the nominal planner's reach of the
+# three objects. path.steps only sets how slowly the path is executed: 30 frames (1 s at 30 Hz)
+# per mm for every length, about the pace of the paper's tin task (30 mm in 28 s), so length and
+# speed are not confounded.
 #
-# Objects: the paper's three, presented as their paper scenarios do (scenarios/paper-*.yaml say
-# why): the tin from the side on the table, the ball on a 20 mm stand with F1/F2 opposite F3
-# (spread 0), the box from above on a 40 mm pedestal; each at its catalogue mass and friction
-# (0.5, 0.5, 0.6). The soda can and wooden block, the friction axis (0.3/0.5/0.8) and the mass
-# axis of the old default are left out to keep the main job under 6 minutes on 2 cores: one
-# object at one friction is 4 x 3 x 5 x 3 = 180 trials, about 1 CPU-second each with the stop
-# re-runs.
+# Objects: the tin and the plastic ball of the paper and the soda can, presented as the paper
+# scenarios do (scenarios/paper-*.yaml say why): standing objects from the side on the table, the
+# ball on a 20 mm stand with F1/F2 opposite F3 (spread 0); each at its catalogue mass and
+# friction (tin 0.5, ball 0.5, can 0.4). Left out: the box with the lead ball (at its catalogue
+# friction the rolling planner's box-box distance aborts the whole process in FCL's EPA,
+# gjk_libccd-inl.h:1327, isOutsidePolytopeFace), the wooden block (the planner's path ends at
+# 4 mm, F3's contact past its fingertip), and the old friction (0.3/0.5/0.8) and mass axes, to
+# keep the main job under 6 minutes on 2 cores: one object at one friction is
+# 4 x 3 x 5 x 3 = 180 trials, about 1 CPU-second each with the stop re-runs.
 #   3 objects x 4 errors x 3 lengths x 5 policies x 3 seeds = 540 trials.
 # Three seeds shared by every cell (common random numbers: the policies meet identical sensor
 # noise).
@@ -36,11 +37,11 @@ base:
   planner.noise_counts: 0
 axes:
   - zip:
-      object: [tin, plastic-ball, box-lead-ball]
-      hand.presentation: [side, side, top]
+      object: [tin, plastic-ball, soda-can]
+      hand.presentation: [side, side, side]
       hand.spread_deg: [0, 0, 0]
-      table.half_extent_m: [0.5, 0.01, 0.02]
-      table.thickness_m: [0.05, 0.2, 0.2]
+      table.half_extent_m: [0.5, 0.01, 0.5]
+      table.thickness_m: [0.05, 0.2, 0.05]
   - grid:
       planner.bias_counts: [0, -40, -80, -160]
   - zip:
