@@ -24,7 +24,9 @@
 # gjk_libccd-inl.h:1327, isOutsidePolytopeFace), the wooden block (the planner's path ends at
 # 4 mm, F3's contact past its fingertip), and the old friction (0.3/0.5/0.8) and mass axes, to
 # keep the main job under 6 minutes on 2 cores: one object at one friction is
-# 4 x 3 x 5 x 3 = 180 trials, about 1 CPU-second each with the stop re-runs.
+# 4 x 3 x 5 x 3 = 180 trials. Measured (README): 2 min 07 s on 2 quiet cores, with most trials
+# ending early in a drop or a stop at the first waypoint; the budget keeps room for trials that
+# run their whole path once the physics holds the objects (a second friction would double it).
 #   3 objects x 4 errors x 3 lengths x 5 policies x 3 seeds = 540 trials.
 # Three seeds shared by every cell (common random numbers: the policies meet identical sensor
 # noise).

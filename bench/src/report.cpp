@@ -180,20 +180,29 @@ std::string axis_caption(const OutcomeAxes& a) {
   return text;
 }
 
+// `level`: the axis' column (its unit); empty for the one-cell baseline table, whose title says
+// which cell.
 std::vector<std::string> axis_header(const std::string& level) {
-  return {"policy",           level,   "n", "success % [95 % CI]", "stop % [95 % CI]",
-          "drop % [95 % CI]", "errors"};
+  std::vector<std::string> h{"policy"};
+  if (!level.empty()) h.push_back(level);
+  for (const char* c :
+       {"n", "success % [95 % CI]", "stop % [95 % CI]", "drop % [95 % CI]", "errors"})
+    h.emplace_back(c);
+  return h;
 }
 
 std::vector<std::vector<std::string>> axis_rows(const std::vector<AxisRate>& rates,
-                                                bool numeric_level) {
+                                                bool with_level) {
   std::vector<std::vector<std::string>> rows;
   for (const auto& r : rates) {
     char value[32];
     std::snprintf(value, sizeof value, "%g", r.value);
-    rows.push_back({r.policy, numeric_level ? std::string(value) : r.level,
-                    std::to_string(r.trials), rate(r.success), rate(r.stop), rate(r.drop),
-                    std::to_string(r.errors)});
+    std::vector<std::string> row{r.policy};
+    if (with_level) row.emplace_back(value);
+    for (auto cell : {std::to_string(r.trials), rate(r.success), rate(r.stop), rate(r.drop),
+                      std::to_string(r.errors)})
+      row.push_back(std::move(cell));
+    rows.push_back(std::move(row));
   }
   return rows;
 }
@@ -213,7 +222,7 @@ std::vector<AxisTable> axis_tables(const OutcomeAxes& a) {
   }
   if (!a.baseline.empty()) {
     tables.push_back(
-        {"At " + a.baseline.front().level, axis_header("cell"), axis_rows(a.baseline, false)});
+        {"At " + a.baseline.front().level, axis_header(""), axis_rows(a.baseline, false)});
   }
   return tables;
 }
@@ -518,7 +527,7 @@ std::string report_markdown(const ReportData& d, const std::vector<Plot>& plots,
     }
     out << axis_caption(d.outcome_axes) << "\n";
     for (const auto& t : axis_tables(d.outcome_axes)) {
-      out << "\n### " << t.title << "\n\n" << markdown_table(t.header, t.rows, {"policy", "cell"});
+      out << "\n### " << t.title << "\n\n" << markdown_table(t.header, t.rows);
     }
   }
   out << "\n## By policy\n\n"

@@ -184,6 +184,12 @@ TEST_F(ReportAxes, TheTableIsFirstInTheReportAndInItsJson) {
                     "81.2] | 0 |"),
             std::string::npos)
       << md;
+  const auto baseline = md.find("### At planner.bias_counts = 0, path length 2 mm");
+  ASSERT_NE(baseline, std::string::npos) << md;
+  EXPECT_NE(md.find("| paper | 3 | 100.0 [43.9, 100.0] | 0.0 [0.0, 56.1] | 0.0 [0.0, 56.1] | 0 |",
+                    baseline),
+            std::string::npos)
+      << md;
 
   const auto j = nlohmann::json::parse(text(dir_ / "out" / "outcome_axes.json"));
   ASSERT_EQ(j["axes"].size(), 2u);
