@@ -16,18 +16,17 @@
 # per mm for every length, about the pace of the paper's tin task (30 mm in 28 s), so length and
 # speed are not confounded.
 #
-# Objects: the tin and the plastic ball of the paper and the soda can, presented as the paper
-# scenarios do (scenarios/paper-*.yaml say why): standing objects from the side on the table, the
-# ball on a 20 mm stand with F1/F2 opposite F3 (spread 0); each at its catalogue mass and
-# friction (tin 0.5, ball 0.5, can 0.4). Left out: the box with the lead ball (at its catalogue
-# friction the rolling planner's box-box distance aborts the whole process in FCL's EPA,
-# gjk_libccd-inl.h:1327, isOutsidePolytopeFace), the wooden block (the planner's path ends at
-# 4 mm, F3's contact past its fingertip), and the old friction (0.3/0.5/0.8) and mass axes, to
-# keep the main job under 6 minutes on 2 cores: one object at one friction is
-# 4 x 3 x 5 x 3 = 180 trials. Measured (README): 2 min 07 s on 2 quiet cores, with most trials
-# ending early in a drop or a stop at the first waypoint; the budget keeps room for trials that
-# run their whole path once the physics holds the objects (a second friction would double it).
-#   3 objects x 4 errors x 3 lengths x 5 policies x 3 seeds = 540 trials.
+# Objects: the paper's three (the tin, the plastic ball, the box with the lead ball) and the soda
+# can, presented as the paper scenarios do (scenarios/paper-*.yaml say why): standing objects
+# from the side on the table, the ball on a 20 mm stand with F1/F2 opposite F3 (spread 0), the
+# box from above on a pedestal; each at its catalogue mass and friction. Left out: the wooden
+# block (the planner's path ends at 4 mm, F3's contact past its fingertip), and the old friction
+# (0.3/0.5/0.8) and mass axes, to keep the main job under 6 minutes on 2 cores: one object at one
+# friction is 4 x 3 x 5 x 3 = 180 trials. Measured (README): the three objects without the box
+# took 2 min 07 s on 2 quiet cores, with most trials ending early in a drop or a stop at the first
+# waypoint; the budget keeps room for trials that run their whole path once the physics holds
+# the objects (a second friction would double it).
+#   4 objects x 4 errors x 3 lengths x 5 policies x 3 seeds = 720 trials.
 # Three seeds shared by every cell (common random numbers: the policies meet identical sensor
 # noise).
 name: default
@@ -39,11 +38,11 @@ base:
   planner.noise_counts: 0
 axes:
   - zip:
-      object: [tin, plastic-ball, soda-can]
-      hand.presentation: [side, side, side]
-      hand.spread_deg: [0, 0, 0]
-      table.half_extent_m: [0.5, 0.01, 0.5]
-      table.thickness_m: [0.05, 0.2, 0.05]
+      object: [tin, plastic-ball, box-lead-ball, soda-can]
+      hand.presentation: [side, side, top, side]
+      hand.spread_deg: [0, 0, 0, 0]
+      table.half_extent_m: [0.5, 0.01, 0.02, 0.5]
+      table.thickness_m: [0.05, 0.2, 0.2, 0.05]
   - grid:
       planner.bias_counts: [0, -40, -80, -160]
   - zip:
