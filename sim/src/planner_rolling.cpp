@@ -15,7 +15,8 @@ namespace {
 namespace kin = core::kinematics;
 
 constexpr int kFingers = core::kFingerCount;
-constexpr int kRowsPerFinger = 4;  // normal, slide x/y/z (palm axes; the normal part is 0)
+constexpr int kRowsPerFinger = 5;  // normal, slide x/y/z (palm axes; the normal part is 0),
+                                   // the second link's normal of a wrapping finger
 constexpr int kRows = kFingers * kRowsPerFinger;
 // Unknowns are scaled so that one unit moves a contact by roughly the same fraction of a
 // millimetre: 100 counts ~ 0.2 mm at the fingertip, translations in mm, rotations in units of
@@ -49,7 +50,8 @@ class StepProblem {
   StepProblem(const ContactScene& scene, const Eigen::Isometry3d& object_a,
               const core::MotorCounts& touch_a,
               const std::array<FingerContact, kFingers>& contacts_a, std::int32_t spread_counts,
-              const StepMotion& motion, double target_m, const std::array<bool, kFingers>& rolls)
+              const StepMotion& motion, double target_m, const std::array<bool, kFingers>& rolls,
+              const std::array<bool, kFingers>& wraps)
       : scene_(scene),
         object_a_(object_a),
         q_a_(kin::joint_angles(touch_a)),
@@ -57,7 +59,8 @@ class StepProblem {
         spread_counts_(spread_counts),
         motion_(motion),
         target_m_(target_m),
-        rolls_(rolls) {}
+        rolls_(rolls),
+        wraps_(wraps) {}
 
   int unknowns() const { return kFingers + motion_.free_count(); }
 
@@ -98,10 +101,22 @@ class StepProblem {
       if (only_finger > 0 && f != only_finger) continue;
       const auto k = static_cast<std::size_t>(f - 1);
       const Eigen::Index row = (f - 1) * kRowsPerFinger;
-      const double d = scene_.finger_distance(f, q_b, object_b) - target_m_;
-      r(row) = kNormalWeight * kResidualScale * d;
-      r.segment<3>(row + 1) = kResidualScale * contact_slide(scene_.hand(), f, contacts_a_[k], q_a_,
-                                                             object_a_, q_b, object_b);
+      if (wraps_[k]) {
+        const double proximal = scene_.link_distance(f, kin::Link::Proximal, q_b, object_b);
+        const double distal = scene_.link_distance(f, kin::Link::Distal, q_b, object_b);
+        r(row) = kNormalWeight * kResidualScale * (proximal - target_m_);
+        r(row + 4) = kNormalWeight * kResidualScale * (distal - target_m_);
+      } else {
+        r(row) =
+            kNormalWeight * kResidualScale * (scene_.finger_distance(f, q_b, object_b) - target_m_);
+        r(row + 4) = 0.0;
+      }
+      // A wrapping finger's two contacts cannot both roll: it slides, so its slide is free.
+      r.segment<3>(row + 1) =
+          wraps_[k]
+              ? Eigen::Vector3d::Zero()
+              : Eigen::Vector3d(kResidualScale * contact_slide(scene_.hand(), f, contacts_a_[k],
+                                                               q_a_, object_a_, q_b, object_b));
     }
   }
 
@@ -126,6 +141,7 @@ class StepProblem {
   const StepMotion& motion_;
   double target_m_;
   std::array<bool, kFingers> rolls_;
+  std::array<bool, kFingers> wraps_;
 };
 
 }  // namespace
@@ -181,9 +197,10 @@ RollingSolution solve_rolling_step(const ContactScene& scene, const Eigen::Isome
                                    const std::array<FingerContact, kFingers>& contacts_a,
                                    std::int32_t spread_counts, const StepMotion& motion,
                                    const RollingGuess& guess, double target_m,
-                                   const std::array<bool, kFingers>& rolls) {
+                                   const std::array<bool, kFingers>& rolls,
+                                   const std::array<bool, kFingers>& wraps) {
   const StepProblem problem(scene, object_a, touch_a, contacts_a, spread_counts, motion, target_m,
-                            rolls);
+                            rolls, wraps);
   const int n = problem.unknowns();
   Eigen::VectorXd x = problem.to_x(guess);
   Eigen::VectorXd r(kRows);

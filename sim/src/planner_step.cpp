@@ -61,6 +61,23 @@ void require_on_link(const kin::HandGeometry& hand, const FingerContact& before,
                       mm(c.along_link_m) + " along it)");
 }
 
+// Both links of a finger within this of the target at a waypoint touch the object: a wrap.
+// Above the planner's count resolution (~2 um at the fingertip) and FCL's distance noise.
+constexpr double kWrapToleranceM = 2e-5;
+
+std::array<bool, core::kFingerCount> wrapping(const ContactScene& scene, const PlanWaypoint& w,
+                                              double target_m) {
+  const kin::JointAngles q = kin::joint_angles(touch_counts_of(w));
+  std::array<bool, core::kFingerCount> out{};
+  for (int f = 1; f <= core::kFingerCount; ++f) {
+    const double proximal = scene.link_distance(f, kin::Link::Proximal, q, w.object_pose);
+    const double distal = scene.link_distance(f, kin::Link::Distal, q, w.object_pose);
+    out[static_cast<std::size_t>(f - 1)] = std::abs(proximal - target_m) < kWrapToleranceM &&
+                                           std::abs(distal - target_m) < kWrapToleranceM;
+  }
+  return out;
+}
+
 }  // namespace
 
 std::string mm(double m) {
@@ -97,21 +114,34 @@ PlanWaypoint roll_step(const ContactScene& scene, const PlanWaypoint& previous, 
     for (std::size_t k = 0; k < core::kFingerCount; ++k) {
       guess.counts[k] = previous.touch_counts[k] + increments.counts[k];
     }
-    auto solve = [&](const RollingGuess& from, const std::array<bool, 3>& rolls) {
+    auto solve = [&](const RollingGuess& from, const std::array<bool, 3>& rolls,
+                     const std::array<bool, 3>& wraps) {
       return solve_rolling_step(scene, previous.object_pose, touch_counts_of(previous),
-                                previous.contacts, spread, motion, from, -options.squeeze_m, rolls);
+                                previous.contacts, spread, motion, from, -options.squeeze_m, rolls,
+                                wraps);
     };
-    RollingSolution solution = solve(guess, {true, true, true});
+    const std::array<bool, 3> wrapped_before = wrapping(scene, previous, -options.squeeze_m);
+    RollingSolution solution = solve(guess, {true, true, true}, {});
     // A contact that moved to the finger's other link starts there afresh (a primitive
-    // change): solve again without holding its old point to rolling.
+    // change): solve again without holding its old point to rolling. A finger that closes as
+    // it touches with both links (or reaches its other link in the step) wraps the object:
+    // squeezing at its torque limit, it presses the object into the crook between its links
+    // rather than letting one of them leave (grasp-physics.md 1.4: with only one contact per
+    // finger the normals of a squeezed grasp do not balance, and the physical object moves to
+    // where they do).
     std::array<bool, 3> rolls{true, true, true};
+    std::array<bool, 3> wraps{};
     const kin::JointAngles q_solved = angles(solution.solved.counts, spread);
     for (int f = 1; f <= core::kFingerCount; ++f) {
       const auto k = static_cast<std::size_t>(f - 1);
       rolls[k] =
           scene.finger_contact(f, q_solved, solution.object_pose).link == previous.contacts[k].link;
+      const bool closes = solution.solved.counts[k] > previous.touch_counts[k];
+      wraps[k] = closes && (wrapped_before[k] || !rolls[k]);
     }
-    if (rolls != std::array<bool, 3>{true, true, true}) solution = solve(solution.solved, rolls);
+    if (rolls != std::array<bool, 3>{true, true, true} || wraps != std::array<bool, 3>{}) {
+      solution = solve(solution.solved, rolls, wraps);
+    }
     require_in_joint_range(solution.solved.counts, i);
     w.object_pose = solution.object_pose;
     // The counts: each finger's first count at -squeeze on the solved pose, so the normal
