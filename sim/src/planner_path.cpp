@@ -1,8 +1,10 @@
 // The object path split into steps, each step rolled and checked (planner_step), and the error
 // model on top.
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <numbers>
 #include <random>
 #include <stdexcept>
@@ -18,6 +20,19 @@ namespace {
 namespace kin = core::kinematics;
 
 constexpr int kMaxSteps = 1'000'000;
+// Each step is rolled in substeps no longer than these: a contact changes link, or a finger
+// starts wrapping, within a fraction of a millimetre of object motion (the tin's F3 at 0.2 mm),
+// and the rolling solve decides both only at the end of a solve.
+constexpr double kSubstepM = 1e-4;
+constexpr double kSubstepRad = 1.745e-3;  // 0.1 deg
+
+int substeps_of(const ObjectPath& path, int steps) {
+  const double length = path.translation_m.norm() / steps;
+  const double angle =
+      std::max(std::abs(path.rotation_rad), std::abs(path.spread_delta_rad)) / steps;
+  return static_cast<int>(
+      std::max({1.0, std::ceil(length / kSubstepM), std::ceil(angle / kSubstepRad)}));
+}
 constexpr auto kSpread = static_cast<std::size_t>(core::Motor::Spread);
 void require_finite(double v, const char* field) {
   if (!std::isfinite(v)) {
@@ -124,7 +139,8 @@ Plan plan_path(const objects::ObjectSpec& object, const Grasp& grasp, const Obje
     throw std::invalid_argument("planner: max_slide_per_step_m must be > 0 and finite");
   }
   const int steps = path.step_count();
-  const detail::StepMotion motion = detail::step_motion(path, steps);
+  const int substeps = substeps_of(path, steps);
+  const detail::StepMotion motion = detail::step_motion(path, steps * substeps);
   const ContactScene scene(object, options.hand, 1.0 + errors.size_error);
   const std::int32_t max_counts = kin::proximal_counts(kin::kProximalMaxRad);
 
@@ -149,15 +165,34 @@ Plan plan_path(const objects::ObjectSpec& object, const Grasp& grasp, const Obje
   detail::RollingGuess increments;
   increments.free = Eigen::VectorXd::Zero(motion.free_count());
 
+  // The substeps are checked for joint limits and contacts leaving their links; the sliding
+  // allowed per step is checked on the sum of the step's substeps.
+  PlannerOptions substep_options = options;
+  substep_options.max_slide_per_step_m = std::numeric_limits<double>::infinity();
+
   GaussianSource gauss(errors.seed);
   std::array<double, core::kFingerCount> accumulated_error{};
   for (int i = 1; i <= steps; ++i) {
-    const double fraction = static_cast<double>(i) / steps;
     PlanWaypoint w;
     try {
-      const std::int32_t spread = spread_at(grasp.counts[kSpread], path, fraction, i);
-      w = detail::roll_step(scene, previous, spread, motion, increments, options, i);
-      plan.max_slide_m = std::max(plan.max_slide_m, detail::check_step(options, previous, w, i));
+      w = previous;
+      std::array<double, core::kFingerCount> slide{};
+      std::array<bool, core::kFingerCount> wrapped{};
+      for (int j = 1; j <= substeps; ++j) {
+        const double sub_fraction = (i - 1 + static_cast<double>(j) / substeps) / steps;
+        const std::int32_t spread = spread_at(grasp.counts[kSpread], path, sub_fraction, i);
+        const PlanWaypoint before = w;
+        w = detail::roll_step(scene, before, spread, motion, increments, options, i);
+        detail::check_step(substep_options, before, w, i);
+        const auto wraps = detail::wrapping(scene, w, -options.squeeze_m);
+        for (std::size_t k = 0; k < core::kFingerCount; ++k) {
+          slide[k] += w.contacts[k].slide_m;
+          wrapped[k] = wrapped[k] || wraps[k];
+        }
+      }
+      for (std::size_t k = 0; k < core::kFingerCount; ++k) w.contacts[k].slide_m = slide[k];
+      plan.max_slide_m =
+          std::max(plan.max_slide_m, detail::require_rolling(options, w, i, wrapped));
     } catch (const PlanError& e) {
       if (options.on_unreachable == UnreachablePolicy::Throw) throw;
       plan.truncated = true;

@@ -111,12 +111,16 @@ class StepProblem {
             kNormalWeight * kResidualScale * (scene_.finger_distance(f, q_b, object_b) - target_m_);
         r(row + 4) = 0.0;
       }
-      // A wrapping finger's two contacts cannot both roll: it slides, so its slide is free.
-      r.segment<3>(row + 1) =
-          wraps_[k]
-              ? Eigen::Vector3d::Zero()
-              : Eigen::Vector3d(kResidualScale * contact_slide(scene_.hand(), f, contacts_a_[k],
-                                                               q_a_, object_a_, q_b, object_b));
+      Eigen::Vector3d slide =
+          contact_slide(scene_.hand(), f, contacts_a_[k], q_a_, object_a_, q_b, object_b);
+      if (wraps_[k]) {
+        // A wrapping finger's two contacts cannot both roll: the object slides along the
+        // finger's curl (the link's x) into the crook; across the finger it still rolls.
+        const Eigen::Vector3d along =
+            kin::link_pose(scene_.hand(), f, contacts_a_[k].link, q_a_).linear().col(0);
+        slide -= slide.dot(along) * along;
+      }
+      r.segment<3>(row + 1) = kResidualScale * slide;
     }
   }
 

@@ -20,6 +20,10 @@ constexpr auto kSpread = static_cast<std::size_t>(core::Motor::Spread);
 // proximal one) is on the link's end edge: rolling on would carry it off the link.
 constexpr double kLinkEndMarginM = 1e-4;
 
+// Both links of a finger within this of the target at a waypoint touch the object: a wrap.
+// Above the planner's count resolution (~2 um at the fingertip) and FCL's distance noise.
+constexpr double kWrapToleranceM = 2e-5;
+
 bool at_link_end(const kin::HandGeometry& hand, const FingerContact& c) {
   return (c.link == kin::Link::Distal && c.along_link_m >= hand.a3_m - kLinkEndMarginM) ||
          (c.link == kin::Link::Proximal && c.along_link_m <= kLinkEndMarginM);
@@ -61,9 +65,7 @@ void require_on_link(const kin::HandGeometry& hand, const FingerContact& before,
                       mm(c.along_link_m) + " along it)");
 }
 
-// Both links of a finger within this of the target at a waypoint touch the object: a wrap.
-// Above the planner's count resolution (~2 um at the fingertip) and FCL's distance noise.
-constexpr double kWrapToleranceM = 2e-5;
+}  // namespace
 
 std::array<bool, core::kFingerCount> wrapping(const ContactScene& scene, const PlanWaypoint& w,
                                               double target_m) {
@@ -77,8 +79,6 @@ std::array<bool, core::kFingerCount> wrapping(const ContactScene& scene, const P
   }
   return out;
 }
-
-}  // namespace
 
 std::string mm(double m) {
   char buf[32];
@@ -167,8 +167,6 @@ double check_step(const PlannerOptions& options, const PlanWaypoint& previous, P
                   int i) {
   const kin::JointAngles q_a = kin::joint_angles(touch_counts_of(previous));
   const kin::JointAngles q_b = kin::joint_angles(touch_counts_of(w));
-  int worst_finger = 0;
-  double worst_slide = 0.0;
   for (int f = 1; f <= core::kFingerCount; ++f) {
     const auto k = static_cast<std::size_t>(f - 1);
     require_on_link(options.hand, previous.contacts[k], w.contacts[k], i, f);
@@ -177,8 +175,19 @@ double check_step(const PlannerOptions& options, const PlanWaypoint& previous, P
     w.contacts[k].slide_m = contact_slide(options.hand, f, previous.contacts[k], q_a,
                                           previous.object_pose, q_b, w.object_pose)
                                 .norm();
-    if (w.contacts[k].slide_m > worst_slide) {
-      worst_slide = w.contacts[k].slide_m;
+  }
+  return require_rolling(options, w, i, {});
+}
+
+double require_rolling(const PlannerOptions& options, const PlanWaypoint& w, int i,
+                       const std::array<bool, core::kFingerCount>& wraps) {
+  int worst_finger = 0;
+  double worst_slide = 0.0;
+  for (int f = 1; f <= core::kFingerCount; ++f) {
+    if (wraps[static_cast<std::size_t>(f - 1)]) continue;
+    const double slide = w.contacts[static_cast<std::size_t>(f - 1)].slide_m;
+    if (slide > worst_slide) {
+      worst_slide = slide;
       worst_finger = f;
     }
   }
