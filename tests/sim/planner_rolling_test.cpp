@@ -2,14 +2,18 @@
 // translation rolls every contact (sliding, measured independently, is second order), where the
 // normal-only plan slides; a locked grasp slides to first order and is refused; the plan stops
 // with a reason naming the step and the finger where a contact passes the fingertip or a finger
-// reaches a joint limit.
+// reaches a joint limit. A finger that closes onto its other link wraps the object (both links
+// stay on it), and in the physics the squeezing finger then keeps its margin to its target.
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <string>
 
 #include <gtest/gtest.h>
 
 #include "fingerbench/core/kinematics.hpp"
 #include "fingerbench/sim/planner.hpp"
+#include "fingerbench/sim/trial.hpp"
 #include "planner_sliding.hpp"
 #include "planner_test_objects.hpp"
 
@@ -186,6 +190,71 @@ TEST(PlannerRolling, JointLimitStopsThePlanNamingTheFinger) {
   } catch (const PlanError& e) {
     EXPECT_EQ(e.finger(), 3);
   }
+}
+
+// The trial's tin grasp (F1/F2 opposite F3) moved towards F1/F2: F3 closes, and its contact
+// reaches its distal link within the first millimetre. Squeezing, it presses the tin into the
+// crook between its links (as the physics does: both links stay on the tin), so its proximal
+// stays on the surface instead of lifting off while the distal alone rolls.
+TEST(PlannerRolling, AClosingFingerThatReachesItsOtherLinkWrapsTheObject) {
+  const objects::ObjectSpec object = test::tin();
+  // Where the physical grasp leaves the tin: the torque-limited close presses it 3.4 mm deeper
+  // than the planner's default pose (measured in the trial), so F3 touches with its proximal.
+  Eigen::Isometry3d pose = default_setup(object).object_pose;
+  pose.translation().z() -= 0.0034;
+  const Grasp grasp{nominal_grasp(object, pose, 0.0), pose};
+  ASSERT_EQ(plan_path(object, grasp, translation(Eigen::Vector3d::Zero(), 1))
+                .waypoints[0]
+                .contacts[2]
+                .link,
+            kin::Link::Proximal);
+  const Plan plan = plan_path(object, grasp, translation({0.0, -0.002, 0.0}, 2));
+  ASSERT_FALSE(plan.truncated) << plan.truncation;
+  const ContactScene scene(object, kin::HandGeometry{});
+  bool reached_distal = false;
+  for (std::size_t i = 1; i < plan.waypoints.size(); ++i) {
+    const PlanWaypoint& w = plan.waypoints[i];
+    EXPECT_GT(w.touch_counts[2], plan.waypoints[i - 1].touch_counts[2]) << "F3 closes, step " << i;
+    if (w.contacts[2].link != kin::Link::Distal) continue;
+    reached_distal = true;
+    core::MotorCounts at = w.counts;
+    for (std::size_t k = 0; k < 3; ++k) at[k] = w.touch_counts[k];
+    const kin::JointAngles q = kin::joint_angles(at);
+    // Both links at the surface, to a few counts (~2 um each).
+    EXPECT_NEAR(scene.link_distance(3, kin::Link::Proximal, q, w.object_pose), 0.0, 2e-5)
+        << "step " << i;
+    EXPECT_NEAR(scene.link_distance(3, kin::Link::Distal, q, w.object_pose), 0.0, 2e-5)
+        << "step " << i;
+  }
+  EXPECT_TRUE(reached_distal);
+}
+
+// Issue 11: with an exact plan and no noise, open loop completes a short path. The physics
+// closes F3 as far per millimetre as the plan commands only if the plan models the wrap; a plan
+// that lets F3's proximal lift off commands too little, F3 catches up with its target, stops
+// squeezing and the tin falls. So F3's margin to its target never falls below the overshoot it
+// started the task with.
+TEST(PlannerRolling, ExactPlanKeepsTheSqueezingFingerBehindItsTargetInThePhysics) {
+  TrialRequest request;
+  request.scenario = "default";
+  request.record_series = true;
+  request.overrides = {{"object", "tin"},
+                       {"policy", "open-loop"},
+                       {"planner.bias_counts", "0"},
+                       {"sensor.noise_std_kpa", "0"},
+                       {"object.friction", "0.5"},
+                       {"path.translate_m", "[0,-0.002,0]"},
+                       {"path.steps", "60"}};
+  const TrialResult r = run_trial(request);
+  EXPECT_EQ(r.outcome, TrialOutcome::Completed) << to_string(r.outcome);
+  const double overshoot = r.params["grasp"]["close_overshoot_counts"].get<double>();
+  double least_margin = std::numeric_limits<double>::infinity();
+  for (const SeriesSample& s : r.series) {
+    if (s.phase == "task") {
+      least_margin = std::min(least_margin, static_cast<double>(s.target_counts[2] - s.counts[2]));
+    }
+  }
+  EXPECT_GE(least_margin, overshoot);
 }
 
 TEST(PlannerRolling, SamePlanTwiceIsBitIdentical) {
