@@ -166,7 +166,7 @@ Plan plan_path(const objects::ObjectSpec& object, const Grasp& grasp, const Obje
   increments.free = Eigen::VectorXd::Zero(motion.free_count());
 
   // The substeps are checked for joint limits and contacts leaving their links; the sliding
-  // allowed per step is checked on the sum of the step's substeps.
+  // allowed per step is checked over the whole step.
   PlannerOptions substep_options = options;
   substep_options.max_slide_per_step_m = std::numeric_limits<double>::infinity();
 
@@ -176,23 +176,19 @@ Plan plan_path(const objects::ObjectSpec& object, const Grasp& grasp, const Obje
     PlanWaypoint w;
     try {
       w = previous;
-      std::array<double, core::kFingerCount> slide{};
       std::array<bool, core::kFingerCount> wrapped{};
       for (int j = 1; j <= substeps; ++j) {
         const double sub_fraction = (i - 1 + static_cast<double>(j) / substeps) / steps;
         const std::int32_t spread = spread_at(grasp.counts[kSpread], path, sub_fraction, i);
         const PlanWaypoint before = w;
         w = detail::roll_step(scene, before, spread, motion, increments, options, i);
-        detail::check_step(substep_options, before, w, i);
+        detail::check_step(substep_options, before, w, i, {});
         const auto wraps = detail::wrapping(scene, w, -options.squeeze_m);
-        for (std::size_t k = 0; k < core::kFingerCount; ++k) {
-          slide[k] += w.contacts[k].slide_m;
-          wrapped[k] = wrapped[k] || wraps[k];
-        }
+        for (std::size_t k = 0; k < core::kFingerCount; ++k) wrapped[k] = wrapped[k] || wraps[k];
       }
-      for (std::size_t k = 0; k < core::kFingerCount; ++k) w.contacts[k].slide_m = slide[k];
+      // The sliding over the whole step, as the perfect-planner check measures it.
       plan.max_slide_m =
-          std::max(plan.max_slide_m, detail::require_rolling(options, w, i, wrapped));
+          std::max(plan.max_slide_m, detail::check_step(options, previous, w, i, wrapped));
     } catch (const PlanError& e) {
       if (options.on_unreachable == UnreachablePolicy::Throw) throw;
       plan.truncated = true;

@@ -65,6 +65,27 @@ void require_on_link(const kin::HandGeometry& hand, const FingerContact& before,
                       mm(c.along_link_m) + " along it)");
 }
 
+double require_rolling(const PlannerOptions& options, const PlanWaypoint& w, int i,
+                       const std::array<bool, core::kFingerCount>& wraps) {
+  int worst_finger = 0;
+  double worst_slide = 0.0;
+  for (int f = 1; f <= core::kFingerCount; ++f) {
+    if (wraps[static_cast<std::size_t>(f - 1)]) continue;
+    const double slide = w.contacts[static_cast<std::size_t>(f - 1)].slide_m;
+    if (slide > worst_slide) {
+      worst_slide = slide;
+      worst_finger = f;
+    }
+  }
+  if (worst_slide > options.max_slide_per_step_m) {
+    throw PlanError(i, worst_finger,
+                    at_finger(i, worst_finger) + ": no rolling solution (residual " +
+                        mm(worst_slide) + " of sliding in the step, more than the " +
+                        mm(options.max_slide_per_step_m) + " allowed)");
+  }
+  return worst_slide;
+}
+
 }  // namespace
 
 std::array<bool, core::kFingerCount> wrapping(const ContactScene& scene, const PlanWaypoint& w,
@@ -164,7 +185,7 @@ PlanWaypoint roll_step(const ContactScene& scene, const PlanWaypoint& previous, 
 }
 
 double check_step(const PlannerOptions& options, const PlanWaypoint& previous, PlanWaypoint& w,
-                  int i) {
+                  int i, const std::array<bool, core::kFingerCount>& wraps) {
   const kin::JointAngles q_a = kin::joint_angles(touch_counts_of(previous));
   const kin::JointAngles q_b = kin::joint_angles(touch_counts_of(w));
   for (int f = 1; f <= core::kFingerCount; ++f) {
@@ -176,28 +197,7 @@ double check_step(const PlannerOptions& options, const PlanWaypoint& previous, P
                                           previous.object_pose, q_b, w.object_pose)
                                 .norm();
   }
-  return require_rolling(options, w, i, {});
-}
-
-double require_rolling(const PlannerOptions& options, const PlanWaypoint& w, int i,
-                       const std::array<bool, core::kFingerCount>& wraps) {
-  int worst_finger = 0;
-  double worst_slide = 0.0;
-  for (int f = 1; f <= core::kFingerCount; ++f) {
-    if (wraps[static_cast<std::size_t>(f - 1)]) continue;
-    const double slide = w.contacts[static_cast<std::size_t>(f - 1)].slide_m;
-    if (slide > worst_slide) {
-      worst_slide = slide;
-      worst_finger = f;
-    }
-  }
-  if (worst_slide > options.max_slide_per_step_m) {
-    throw PlanError(i, worst_finger,
-                    at_finger(i, worst_finger) + ": no rolling solution (residual " +
-                        mm(worst_slide) + " of sliding in the step, more than the " +
-                        mm(options.max_slide_per_step_m) + " allowed)");
-  }
-  return worst_slide;
+  return require_rolling(options, w, i, wraps);
 }
 
 }  // namespace fingerbench::sim::detail

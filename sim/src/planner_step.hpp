@@ -28,13 +28,10 @@ PlanWaypoint roll_step(const ContactScene& scene, const PlanWaypoint& previous,
 
 // Fills each contact's slide_m from `previous` to `w` and throws PlanError where a contact
 // leaves its link or slides more than options.max_slide_per_step_m; returns the largest slide.
+// Fingers that `wraps` are exempt from the slide limit: two contacts on one finger cannot both
+// roll, and the squeeze makes them slide (planner_rolling).
 double check_step(const PlannerOptions& options, const PlanWaypoint& previous, PlanWaypoint& w,
-                  int step);
-// Throws PlanError where a contact of `w` slid (FingerContact::slide_m) more than
-// options.max_slide_per_step_m; returns the largest slide. Fingers that `wraps` are exempt: two
-// contacts on one finger cannot both roll, and the squeeze makes them slide (planner_rolling).
-double require_rolling(const PlannerOptions& options, const PlanWaypoint& w, int step,
-                       const std::array<bool, core::kFingerCount>& wraps);
+                  int step, const std::array<bool, core::kFingerCount>& wraps);
 // Which fingers touch the object with both links at w (within a few um of target_m).
 std::array<bool, core::kFingerCount> wrapping(const ContactScene& scene, const PlanWaypoint& w,
                                               double target_m);
