@@ -1,6 +1,7 @@
 #pragma once
 // One step of a plan (internal to the planner): the rolled waypoint and whether the step is
 // feasible (joint limits, contacts on their links, rolling without more than the allowed slide).
+#include <array>
 #include <cstdint>
 #include <string>
 
@@ -27,7 +28,12 @@ PlanWaypoint roll_step(const ContactScene& scene, const PlanWaypoint& previous,
 
 // Fills each contact's slide_m from `previous` to `w` and throws PlanError where a contact
 // leaves its link or slides more than options.max_slide_per_step_m; returns the largest slide.
+// Fingers that `wraps` are exempt from the slide limit: two contacts on one finger cannot both
+// roll, and the squeeze makes them slide (planner_rolling).
 double check_step(const PlannerOptions& options, const PlanWaypoint& previous, PlanWaypoint& w,
-                  int step);
+                  int step, const std::array<bool, core::kFingerCount>& wraps);
+// Which fingers touch the object with both links at w (within a few um of target_m).
+std::array<bool, core::kFingerCount> wrapping(const ContactScene& scene, const PlanWaypoint& w,
+                                              double target_m);
 
 }  // namespace fingerbench::sim::detail
