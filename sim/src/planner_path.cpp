@@ -20,9 +20,11 @@ namespace {
 namespace kin = core::kinematics;
 
 constexpr int kMaxSteps = 1'000'000;
-// Each step is rolled in substeps no longer than these: a contact changes link, or a finger
-// starts wrapping, within a fraction of a millimetre of object motion (the tin's F3 at 0.2 mm),
-// and the rolling solve decides both only at the end of a solve.
+// A step where a contact changes link, or a finger starts wrapping, is rolled in substeps no
+// longer than these: both happen within a fraction of a millimetre of object motion (the tin's
+// F3 at 0.2 mm), and the rolling solve decides them only at the end of a solve. A step where
+// neither happens is rolled whole (ten times cheaper; the rolling of curved contacts differs
+// from the substeps' only to second order).
 constexpr double kSubstepM = 1e-4;
 constexpr double kSubstepRad = 1.745e-3;  // 0.1 deg
 
@@ -140,6 +142,7 @@ Plan plan_path(const objects::ObjectSpec& object, const Grasp& grasp, const Obje
   }
   const int steps = path.step_count();
   const int substeps = substeps_of(path, steps);
+  const detail::StepMotion whole_motion = detail::step_motion(path, steps);
   const detail::StepMotion motion = detail::step_motion(path, steps * substeps);
   const ContactScene scene(object, options.hand, 1.0 + errors.size_error);
   const std::int32_t max_counts = kin::proximal_counts(kin::kProximalMaxRad);
@@ -175,16 +178,42 @@ Plan plan_path(const objects::ObjectSpec& object, const Grasp& grasp, const Obje
   for (int i = 1; i <= steps; ++i) {
     PlanWaypoint w;
     try {
-      w = previous;
-      std::array<bool, core::kFingerCount> wrapped{};
-      for (int j = 1; j <= substeps; ++j) {
-        const double sub_fraction = (i - 1 + static_cast<double>(j) / substeps) / steps;
-        const std::int32_t spread = spread_at(grasp.counts[kSpread], path, sub_fraction, i);
-        const PlanWaypoint before = w;
-        w = detail::roll_step(scene, before, spread, motion, increments, options, i);
-        detail::check_step(substep_options, before, w, i, {});
-        const auto wraps = detail::wrapping(scene, w, -options.squeeze_m);
-        for (std::size_t k = 0; k < core::kFingerCount; ++k) wrapped[k] = wrapped[k] || wraps[k];
+      const auto wrapped_before = detail::wrapping(scene, previous, -options.squeeze_m);
+      std::array<bool, core::kFingerCount> wrapped = wrapped_before;
+      bool whole = false;
+      if (substeps > 1) {
+        // The warm start scales with the step: the substeps' increments, times their number.
+        detail::RollingGuess whole_guess = increments;
+        for (double& c : whole_guess.counts) c *= substeps;
+        whole_guess.free *= substeps;
+        try {
+          const std::int32_t spread =
+              spread_at(grasp.counts[kSpread], path, static_cast<double>(i) / steps, i);
+          w = detail::roll_step(scene, previous, spread, whole_motion, whole_guess, options, i);
+          detail::check_step(substep_options, previous, w, i, {});
+          whole = detail::wrapping(scene, w, -options.squeeze_m) == wrapped_before;
+          for (std::size_t k = 0; whole && k < core::kFingerCount; ++k)
+            whole = w.contacts[k].link == previous.contacts[k].link;
+        } catch (const PlanError&) {
+          whole = false;  // decided in substeps, which also name where it fails
+        }
+        if (whole) {
+          increments = whole_guess;
+          for (double& c : increments.counts) c /= substeps;
+          increments.free /= substeps;
+        }
+      }
+      if (!whole) {
+        w = previous;
+        for (int j = 1; j <= substeps; ++j) {
+          const double sub_fraction = (i - 1 + static_cast<double>(j) / substeps) / steps;
+          const std::int32_t spread = spread_at(grasp.counts[kSpread], path, sub_fraction, i);
+          const PlanWaypoint before = w;
+          w = detail::roll_step(scene, before, spread, motion, increments, options, i);
+          detail::check_step(substep_options, before, w, i, {});
+          const auto wraps = detail::wrapping(scene, w, -options.squeeze_m);
+          for (std::size_t k = 0; k < core::kFingerCount; ++k) wrapped[k] = wrapped[k] || wraps[k];
+        }
       }
       // The sliding over the whole step, as the perfect-planner check measures it.
       plan.max_slide_m =
