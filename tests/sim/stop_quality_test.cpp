@@ -3,9 +3,10 @@
 //
 // The stops are provoked at the first check with `paper` and no readjustments allowed: a safety
 // (or change) threshold the grasp cannot meet. The counterfactual (paper-no-stops, still without
-// readjustments) then runs the path open-loop: a planner whose every step opens the fingers by
-// 600 counts more (12 000 over 20 steps, twice the 6 000-count squeeze margin) drops the tin, a
-// 1 degree rotation keeps it.
+// readjustments) then runs the path open-loop: a planner whose every 1 mm step opens the fingers
+// by 600 counts more (3 000 over 5 mm, three times the ~980-count squeeze margin) drops the tin,
+// an exact 1 mm translation keeps it. (A 1 degree rotation about the palm's z, the gentle path
+// before the rolling planner wrapped F3, is truncated at its first step now: F3 cannot roll it.)
 #include <gtest/gtest.h>
 
 #include "fingerbench/sim/stop_quality.hpp"
@@ -40,7 +41,7 @@ const Overrides kTinyChange = {{"thresholds.F1.change_kpa", "0.1"},
                                {"thresholds.F3.change_kpa", "0.1"}};
 const Overrides kDroppingPath = {{"path.translate_m", "[0, -0.005, 0]"},
                                  {"planner.bias_counts", "-600"}};
-const Overrides kGentlePath = {{"path.rotate_deg", "1"}};
+const Overrides kGentlePath = {{"path.translate_m", "[0, -0.001, 0]"}};
 
 TEST(StopQuality, CounterfactualIsIdenticalUpToTheStop) {
   const TrialRequest request = stopping_request(kGentlePath, kUnreachableSafety);

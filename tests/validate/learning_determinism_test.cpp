@@ -98,7 +98,10 @@ TEST(LearnedScaling, EvaluateFailsALearningThatDidNotConvergeOrThrew) {
 }
 
 // The "2m" learning's simulated tin is pinned at the catalogue's mass while the goal still
-// expects twice the base's safety thresholds: the learned ratio stays near 1, not 2.
+// expects twice the base's safety thresholds, and the check must fail on that case. Measured at
+// the rolling planner with wrapping (f2f737c): it fails because the 2m learning does not
+// converge; the learned ratio itself came out 1.95 (the learned thresholds follow the scaled
+// hand torques, not the load), so only stage 1 (0.50 off) and convergence see the pinned mass.
 TEST(LearnedScaling, FailsWhenTheHeavierTinIsNotHeavier) {
   CheckContext ctx;
   ctx.scope = Scope::Tiny;
@@ -107,8 +110,8 @@ TEST(LearnedScaling, FailsWhenTheHeavierTinIsNotHeavier) {
   const CheckResult r = run_check(*find_check("learned-scaling"), ctx);
   EXPECT_TRUE(r.error.empty()) << r.error;
   EXPECT_FALSE(r.passed);
-  EXPECT_GT(r.measured, 0.2) << r.measured_text;
-  EXPECT_TRUE(any_failure_mentions(r, "tin 2m: learned safety ratio")) << r.measured_text;
+  EXPECT_TRUE(any_failure_mentions(r, "tin 2m: ")) << r.measured_text;
+  EXPECT_GT(r.details.at("worst_initial_error").get<double>(), 0.2) << r.measured_text;
 }
 
 // ---- determinism --------------------------------------------------------------------------
