@@ -173,12 +173,16 @@ Plan plan_path(const objects::ObjectSpec& object, const Grasp& grasp, const Obje
   PlannerOptions substep_options = options;
   substep_options.max_slide_per_step_m = std::numeric_limits<double>::infinity();
 
+  // Which fingers wrap the object at `previous` and at the step's end (each waypoint's once).
+  std::array<bool, core::kFingerCount> wrapped_before =
+      detail::wrapping(scene, previous, -options.squeeze_m);
+  std::array<bool, core::kFingerCount> wrapped_after = wrapped_before;
+
   GaussianSource gauss(errors.seed);
   std::array<double, core::kFingerCount> accumulated_error{};
   for (int i = 1; i <= steps; ++i) {
     PlanWaypoint w;
     try {
-      const auto wrapped_before = detail::wrapping(scene, previous, -options.squeeze_m);
       std::array<bool, core::kFingerCount> wrapped = wrapped_before;
       bool whole = false;
       if (substeps > 1) {
@@ -189,9 +193,11 @@ Plan plan_path(const objects::ObjectSpec& object, const Grasp& grasp, const Obje
         try {
           const std::int32_t spread =
               spread_at(grasp.counts[kSpread], path, static_cast<double>(i) / steps, i);
-          w = detail::roll_step(scene, previous, spread, whole_motion, whole_guess, options, i);
+          w = detail::roll_step(scene, previous, wrapped_before, spread, whole_motion, whole_guess,
+                                options, i);
           detail::check_step(substep_options, previous, w, i, {});
-          whole = detail::wrapping(scene, w, -options.squeeze_m) == wrapped_before;
+          wrapped_after = detail::wrapping(scene, w, -options.squeeze_m);
+          whole = wrapped_after == wrapped_before;
           for (std::size_t k = 0; whole && k < core::kFingerCount; ++k)
             whole = w.contacts[k].link == previous.contacts[k].link;
         } catch (const PlanError&) {
@@ -205,14 +211,17 @@ Plan plan_path(const objects::ObjectSpec& object, const Grasp& grasp, const Obje
       }
       if (!whole) {
         w = previous;
+        wrapped_after = wrapped_before;
         for (int j = 1; j <= substeps; ++j) {
           const double sub_fraction = (i - 1 + static_cast<double>(j) / substeps) / steps;
           const std::int32_t spread = spread_at(grasp.counts[kSpread], path, sub_fraction, i);
           const PlanWaypoint before = w;
-          w = detail::roll_step(scene, before, spread, motion, increments, options, i);
+          w = detail::roll_step(scene, before, wrapped_after, spread, motion, increments, options,
+                                i);
           detail::check_step(substep_options, before, w, i, {});
-          const auto wraps = detail::wrapping(scene, w, -options.squeeze_m);
-          for (std::size_t k = 0; k < core::kFingerCount; ++k) wrapped[k] = wrapped[k] || wraps[k];
+          wrapped_after = detail::wrapping(scene, w, -options.squeeze_m);
+          for (std::size_t k = 0; k < core::kFingerCount; ++k)
+            wrapped[k] = wrapped[k] || wrapped_after[k];
         }
       }
       // The sliding over the whole step, as the perfect-planner check measures it.
@@ -235,6 +244,7 @@ Plan plan_path(const objects::ObjectSpec& object, const Grasp& grasp, const Obje
     }
     plan.waypoints.push_back(w);
     previous = w;
+    wrapped_before = wrapped_after;
   }
   plan.fcl_queries = scene.queries();
   plan.fcl_wall_s = scene.query_wall_s();

@@ -50,8 +50,7 @@ class StepProblem {
   StepProblem(const ContactScene& scene, const Eigen::Isometry3d& object_a,
               const core::MotorCounts& touch_a,
               const std::array<FingerContact, kFingers>& contacts_a, std::int32_t spread_counts,
-              const StepMotion& motion, double target_m, const std::array<bool, kFingers>& rolls,
-              const std::array<bool, kFingers>& wraps)
+              const StepMotion& motion, double target_m, const std::array<bool, kFingers>& wraps)
       : scene_(scene),
         object_a_(object_a),
         q_a_(kin::joint_angles(touch_a)),
@@ -59,7 +58,6 @@ class StepProblem {
         spread_counts_(spread_counts),
         motion_(motion),
         target_m_(target_m),
-        rolls_(rolls),
         wraps_(wraps) {}
 
   int unknowns() const { return kFingers + motion_.free_count(); }
@@ -144,7 +142,6 @@ class StepProblem {
   std::int32_t spread_counts_;
   const StepMotion& motion_;
   double target_m_;
-  std::array<bool, kFingers> rolls_;
   std::array<bool, kFingers> wraps_;
 };
 
@@ -201,10 +198,9 @@ RollingSolution solve_rolling_step(const ContactScene& scene, const Eigen::Isome
                                    const std::array<FingerContact, kFingers>& contacts_a,
                                    std::int32_t spread_counts, const StepMotion& motion,
                                    const RollingGuess& guess, double target_m,
-                                   const std::array<bool, kFingers>& rolls,
                                    const std::array<bool, kFingers>& wraps) {
   const StepProblem problem(scene, object_a, touch_a, contacts_a, spread_counts, motion, target_m,
-                            rolls, wraps);
+                            wraps);
   const int n = problem.unknowns();
   Eigen::VectorXd x = problem.to_x(guess);
   Eigen::VectorXd r(kRows);

@@ -55,18 +55,15 @@ struct RollingSolution {
 
 // From waypoint a (object pose, touch counts with the previous spread, contacts) to the step's
 // spread `spread_counts`: the free pose components and the continuous touch counts minimising
-// the normal residual (signed distance + squeeze) of every finger and the two tangential ones
-// (contact_slide) of the fingers that `rolls`, by Levenberg-Marquardt with forward-difference
-// Jacobians from `guess`. A finger that does not roll is one whose contact changes link in the
-// step: its old contact point says nothing about the new contact. A finger that `wraps` holds
-// both its links at the target (the object pressed into the crook between them) instead of the
-// nearer one only.
+// the normal residual (signed distance + squeeze) and the two tangential ones (contact_slide) of
+// every finger, by Levenberg-Marquardt with forward-difference Jacobians from `guess`. A finger
+// that `wraps` holds both its links at the target (the object pressed into the crook between
+// them) instead of the nearer one only, and slides along its curl.
 RollingSolution solve_rolling_step(const ContactScene& scene, const Eigen::Isometry3d& object_a,
                                    const core::MotorCounts& touch_a,
                                    const std::array<FingerContact, core::kFingerCount>& contacts_a,
                                    std::int32_t spread_counts, const StepMotion& motion,
                                    const RollingGuess& guess, double target_m,
-                                   const std::array<bool, core::kFingerCount>& rolls,
                                    const std::array<bool, core::kFingerCount>& wraps = {});
 
 // Coupled joint angles of continuous counts (the kinematics is linear in the counts).

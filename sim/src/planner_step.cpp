@@ -120,8 +120,9 @@ void find_contacts(const ContactScene& scene, PlanWaypoint& w) {
   }
 }
 
-PlanWaypoint roll_step(const ContactScene& scene, const PlanWaypoint& previous, std::int32_t spread,
-                       const StepMotion& motion, RollingGuess& increments,
+PlanWaypoint roll_step(const ContactScene& scene, const PlanWaypoint& previous,
+                       const std::array<bool, core::kFingerCount>& wrapped_before,
+                       std::int32_t spread, const StepMotion& motion, RollingGuess& increments,
                        const PlannerOptions& options, int i) {
   PlanWaypoint w;
   w.counts[kSpread] = spread;
@@ -135,33 +136,31 @@ PlanWaypoint roll_step(const ContactScene& scene, const PlanWaypoint& previous, 
     for (std::size_t k = 0; k < core::kFingerCount; ++k) {
       guess.counts[k] = previous.touch_counts[k] + increments.counts[k];
     }
-    auto solve = [&](const RollingGuess& from, const std::array<bool, 3>& rolls,
-                     const std::array<bool, 3>& wraps) {
+    auto solve = [&](const RollingGuess& from, const std::array<bool, 3>& wraps) {
       return solve_rolling_step(scene, previous.object_pose, touch_counts_of(previous),
-                                previous.contacts, spread, motion, from, -options.squeeze_m, rolls,
-                                wraps);
+                                previous.contacts, spread, motion, from, -options.squeeze_m, wraps);
     };
-    const std::array<bool, 3> wrapped_before = wrapping(scene, previous, -options.squeeze_m);
-    RollingSolution solution = solve(guess, {true, true, true}, {});
-    // A contact that moved to the finger's other link starts there afresh (a primitive
-    // change): solve again without holding its old point to rolling. A finger that closes as
-    // it touches with both links (or reaches its other link in the step) wraps the object:
+    RollingSolution solution = solve(guess, {});
+    // A contact that moved to the finger's other link (a primitive change) is solved again from
+    // the first solution (its old point still enters the slide residual: releasing it let the
+    // tin spin about its axis). A finger that closes as it touches with both links (or reaches
+    // its other link in the step) wraps the object:
     // squeezing at its torque limit, it presses the object into the crook between its links
     // rather than letting one of them leave (grasp-physics.md 1.4: with only one contact per
     // finger the normals of a squeezed grasp do not balance, and the physical object moves to
     // where they do).
-    std::array<bool, 3> rolls{true, true, true};
+    std::array<bool, 3> keeps_link{true, true, true};
     std::array<bool, 3> wraps{};
     const kin::JointAngles q_solved = angles(solution.solved.counts, spread);
     for (int f = 1; f <= core::kFingerCount; ++f) {
       const auto k = static_cast<std::size_t>(f - 1);
-      rolls[k] =
+      keeps_link[k] =
           scene.finger_contact(f, q_solved, solution.object_pose).link == previous.contacts[k].link;
       const bool closes = solution.solved.counts[k] > previous.touch_counts[k];
-      wraps[k] = closes && (wrapped_before[k] || !rolls[k]);
+      wraps[k] = closes && (wrapped_before[k] || !keeps_link[k]);
     }
-    if (rolls != std::array<bool, 3>{true, true, true} || wraps != std::array<bool, 3>{}) {
-      solution = solve(solution.solved, rolls, wraps);
+    if (keeps_link != std::array<bool, 3>{true, true, true} || wraps != std::array<bool, 3>{}) {
+      solution = solve(solution.solved, wraps);
     }
     require_in_joint_range(solution.solved.counts, i);
     w.object_pose = solution.object_pose;

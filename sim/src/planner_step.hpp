@@ -17,12 +17,14 @@ core::MotorCounts touch_counts_of(const PlanWaypoint& w);
 // Every finger's contact at the waypoint's touch counts and object pose.
 void find_contacts(const ContactScene& scene, PlanWaypoint& w);
 
-// The waypoint after one step from `previous` with the spread at `spread_counts`: the rolling
+// The waypoint after one step from `previous` (whose fingers `wrapped_before` wrap the object,
+// see wrapping()) with the spread at `spread_counts`: the rolling
 // solution's object pose, each finger's first count at -squeeze on it, the contacts there
 // (commanded counts are left to the caller, only the spread is set). `increments` warm-starts
 // the solver with the previous step's and is updated to this step's. Throws PlanError on a
 // joint limit.
 PlanWaypoint roll_step(const ContactScene& scene, const PlanWaypoint& previous,
+                       const std::array<bool, core::kFingerCount>& wrapped_before,
                        std::int32_t spread_counts, const StepMotion& motion,
                        RollingGuess& increments, const PlannerOptions& options, int step);
 
