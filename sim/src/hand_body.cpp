@@ -477,25 +477,45 @@ HandBody::PidOutput HandBody::pid(FingerState& f, double error, double dt_s) {
 void HandBody::drive_proximal(int finger, FingerState& f, double error, double dt_s) {
   const FingerDriveConfig& d = config_.drive;
   const PidOutput u = pid(f, error, dt_s);
-  const double speed = f.filtered_speed_rad_s;  // low-passed in drive_finger
   btMultiBodyJointMotor* m = proximal_motor_[index(finger)];
-  // A saturated puck stalled on the object is a torque source at its limit (MT): applied as a
-  // joint torque, it is exact whatever the solver's iterations (a velocity row with the limit as
-  // its bound fell to half of it at 50 iterations, as the grasp's contact rows under-converge).
-  if (u.saturated && std::abs(speed) < kStallSpeedRadS) {
+  // A saturated puck pushing closed is a torque source at its limit (MT) where the contact, not
+  // the motor's speed, sets the finger's motion: applied as a joint torque, it is exact whatever
+  // the solver's iterations (a velocity row with the limit as its bound fell to half of it at 50
+  // iterations, as the grasp's contact rows under-converge, and a finger that flipped between
+  // the two as it crept along a moving object lost and regained its squeeze frame by frame).
+  if (u.saturated && u.torque_nm > 0.0 && acts_as_torque_source(f)) {
     mb_->addJointTorque(proximal_link(finger), u.torque_nm);
     f.explicit_torque_nm = u.torque_nm;
     servo(m, 0.0, 0.0, 0.0, 0.0, dt_s);
     return;
   }
-  // Moving, or inside the proportional band: the implicit velocity row (stable at 240 Hz).
   f.explicit_torque_nm = 0.0;
+  if (error < 0.0 && d.worm_holding_torque_nm > 0.0) {
+    // Driving open, the worm turns the gear only as fast as the motor turns it, and a load
+    // pushing the finger open (the other fingers' squeeze through the object) cannot turn it
+    // faster, as it cannot back-drive a worm at rest: a velocity row held by the worm's holding
+    // torque. Bounded by the puck's small output near its target instead, the finger was pushed
+    // open by a neighbour at its limit (and an explicit opening torque, with the worm's limit
+    // row not yet engaged, threw it ~1000 counts open in one step), then squeezed back: the
+    // 20-60 kPa frame-to-frame chatter.
+    servo(m, error, d.speed_gain_per_s, d.max_speed_rad_s, d.worm_holding_torque_nm, dt_s);
+    return;
+  }
+  // Closing in the proportional band or free: the implicit velocity row (stable at 240 Hz).
   const bool towards_target = u.torque_nm * error >= 0.0;
   servo(m, error, d.speed_gain_per_s, d.max_speed_rad_s,
         towards_target ? std::abs(u.torque_nm) : 0.0, dt_s);
 }
 
-void HandBody::hold_worm(std::size_t k, WormHold hold, double q2, double dt_s) {
+bool HandBody::acts_as_torque_source(const FingerState& f) const {
+  // Stalled, or pressed on something and slower than the motor can turn: a free finger stays on
+  // the velocity row, whose speed cap is the motor's (a torque source would spin the light
+  // finger far past it in one step).
+  const double speed = std::abs(f.filtered_speed_rad_s);
+  return speed < kStallSpeedRadS || (f.pressed && speed < config_.drive.max_speed_rad_s);
+}
+
+void HandBody::hold_worm(std::size_t k, WormHold hold, double q2, double opening_rad, double dt_s) {
   btMultiBodyJointLimitConstraint* lock = worm_lock_[k];
   FingerState& f = fingers_[k];
   const double holding_nm = config_.drive.worm_holding_torque_nm;
@@ -506,17 +526,26 @@ void HandBody::hold_worm(std::size_t k, WormHold hold, double q2, double dt_s) {
     lock->setMaxAppliedImpulse(0.0);
     return;
   }
-  // The lock angle follows the joint only the way the motor drives it and never gives back: a
-  // bound reset to the joint every step would let the solver's small violations creep on (a
-  // finger opened ~5 counts a step under its neighbours' squeeze that way). Bullet's limit rows
-  // act only at or past a bound and correct a violation with the contact ERP.
-  if (f.worm_hold != hold) f.worm_lock_rad = q2;
+  // worm_lock_rad is where the worm holds the gear: it follows the joint only the way the motor
+  // drives it and never gives back. A bound reset to the joint (every step, or at every change
+  // of the error's sign near a target) let the solver's small violations creep on: a finger
+  // opened ~5 counts a step under its neighbours' squeeze that way. Bullet's limit rows act only
+  // at or past a bound and correct a violation with the contact ERP.
+  if (f.worm_hold == WormHold::Released) f.worm_lock_rad = q2;
   f.worm_hold = hold;
-  f.worm_lock_rad = hold == WormHold::AgainstOpening ? std::max(f.worm_lock_rad, q2)
-                                                     : std::min(f.worm_lock_rad, q2);
-  lock->setLowerBound(hold == WormHold::AgainstOpening ? f.worm_lock_rad : -kOpenBound);
-  lock->setUpperBound(hold == WormHold::AgainstClosing ? f.worm_lock_rad : kOpenBound);
-  lock->setMaxAppliedImpulse(holding_nm * dt_s);
+  if (hold == WormHold::AgainstOpening) {
+    f.worm_lock_rad = std::max(f.worm_lock_rad, q2);
+    lock->setLowerBound(f.worm_lock_rad);
+    lock->setUpperBound(kOpenBound);
+    lock->setMaxAppliedImpulse(holding_nm * dt_s);
+  } else {
+    // Driving open: the proximal's velocity row, held by the worm's torque, moves the joint at
+    // the motor's pace both ways (drive_proximal), and the worm's angle goes with that pace.
+    f.worm_lock_rad -= opening_rad;
+    lock->setLowerBound(-kOpenBound);
+    lock->setUpperBound(kOpenBound);
+    lock->setMaxAppliedImpulse(0.0);
+  }
 }
 
 void HandBody::drive_finger(int finger, double dt_s) {
@@ -547,21 +576,24 @@ void HandBody::drive_finger(int finger, double dt_s) {
   if (!f.broken_away) {
     const double error = std::clamp(kin::proximal_rad(counts), 0.0, kin::kProximalMaxRad) - q2;
     drive_proximal(finger, f, error, dt_s);
-    hold_worm(k, error >= 0.0 ? WormHold::AgainstOpening : WormHold::AgainstClosing, q2, dt_s);
+    // The motor turns open at the velocity row's pace, the same law the row drives it with.
+    const double opening_rad =
+        std::min(d.max_speed_rad_s, d.speed_gain_per_s * std::max(0.0, -error)) * dt_s;
+    hold_worm(k, error >= 0.0 ? WormHold::AgainstOpening : WormHold::DrivingOpen, q2, opening_rad,
+              dt_s);
     distal_motor_[k]->setVelocityTarget(0.0, 1.0);
     distal_motor_[k]->setMaxAppliedImpulse(0.0);
     coupling_[k]->setMaxAppliedImpulse(d.coupling_max_torque_nm * dt_s);
     return;
   }
   // The proximal gear slips on the worm shaft: the clutch, not the worm, holds it (below).
-  hold_worm(k, WormHold::Released, q2, dt_s);
+  hold_worm(k, WormHold::Released, q2, 0.0, dt_s);
   // Broken away: the motor's torque u presses the proximal through the clutch, which passes at
   // most the breakaway torque; the rest drives the distal through its own worm.
   const PidOutput u = pid(f, motor_error, dt_s);
   const double clutch_nm = std::clamp(u.torque_nm, 0.0, d.breakaway_torque_nm);
   btMultiBodyJointMotor* m = proximal_motor_[k];
-  if (clutch_nm >= d.breakaway_torque_nm * (1.0 - 1e-9) &&
-      std::abs(f.filtered_speed_rad_s) < kStallSpeedRadS) {
+  if (clutch_nm >= d.breakaway_torque_nm * (1.0 - 1e-9) && acts_as_torque_source(f)) {
     // The slipping clutch on a stalled proximal is a torque source, as a saturated puck is.
     mb_->addJointTorque(proximal_link(finger), clutch_nm);
     f.explicit_torque_nm = clutch_nm;
@@ -594,6 +626,7 @@ void HandBody::after_step(double dt_s, const HandContactForces& forces) {
   const FingerDriveConfig& d = config_.drive;
   for (int f = 1; f <= core::kFingerCount; ++f) {
     FingerState& s = fingers_[index(f)];
+    s.pressed = forces.proximal_any_n[index(f)] > 0.0 || forces.distal_object_n[index(f)] > 0.0;
     if (s.broken_away || !d.torque_switch) continue;
     // The TorqueSwitch: the proximal link itself is blocked and the drive pushes harder than the
     // breakaway torque (a blocked distal alone stalls the whole finger, as on the real hand).

@@ -287,7 +287,8 @@ TrialResult run_trial(const TrialRequest& request) {
         !scene.any_finger_touching();
     return !dropped_now;
   };
-  TaskPhase phase{scene, hand, *policy, trajectory, recorder, task_config, held_after_tick};
+  TaskPhase phase{scene,    hand,        *policy,         trajectory,
+                  recorder, task_config, held_after_tick, start_z};
   TaskPhaseResult task;
   if (!held_after_lift)
     task.dropped = true;

@@ -1,6 +1,7 @@
 // The paper's threshold learning in simulation, on a tiny budget: one manipulation (the tin
-// translated 5 mm along the palm's -y, which drops it at the measured minimum thresholds), one
-// seed, few bisection steps and rounds.
+// translated 5 mm along the palm's +y, which drops it at the measured minimum thresholds; along
+// -y it has held at them since the worm holds a finger driven open), one seed, few bisection
+// steps and rounds.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -18,7 +19,7 @@ LearningOptions tiny_budget() {
   LearningOptions o;
   o.scenario = "default";
   o.object = "tin";
-  o.manipulations = {default_manipulations().front()};
+  o.manipulations = {default_manipulations().at(1)};
   o.seeds = {0};
   o.torque_bisection_steps = 3;
   o.max_raise_rounds = 4;

@@ -1,6 +1,9 @@
 // Physics of the grasp: squeeze = torque limit, Coulomb hold/slip threshold, TorqueSwitch.
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <cstdint>
+
 #include "physics_scenes.hpp"
 
 namespace fingerbench::sim {
@@ -203,6 +206,41 @@ TEST(PhysicsDrive, TheWormHoldsAFingerAgainstLoadsAboveItsLimit) {
       EXPECT_LT(opened, 0.002) << "the worm must hold F3";
     else
       EXPECT_GT(opened, 0.02) << "a back-drivable F3 gives way";
+  }
+}
+
+// Driven open, the worm still does not back-drive: F3 commanded 200 counts open while F1 and F2
+// squeeze 8x harder opens at its motor's pace and stops at its target, where a back-drivable
+// drive is pushed open past it (the old model, bounded by the PID's output near its target, was
+// pushed ~700 counts open in one tactile frame, the chatter of the task's pressures).
+TEST(PhysicsDrive, AFingerDrivenOpenOpensAtItsMotorsPaceNotTheLoads) {
+  for (double holding_nm : {10.0, 0.0}) {
+    SceneConfig config = tin_scene(0.5);
+    config.hand.drive.worm_holding_torque_nm = holding_nm;
+    Scene scene(config);
+    close_hand(scene, 0.1);
+    scene.hand().set_torque_limit(1, 0.8);
+    scene.hand().set_torque_limit(2, 0.8);
+    core::MotorCounts target = scenes::close_all();  // F1 and F2 keep squeezing
+    const std::int32_t f3_start = scene.hand().motor_counts()[2];
+    constexpr std::int32_t kOpen = 200;
+    target[2] = f3_start - kOpen;
+    scene.hand().command_counts(target);
+    // The motor's pace: the velocity row's law, v = speed_gain * error, at most this in a frame.
+    const double gain = config.hand.drive.speed_gain_per_s;
+    const double frame_s = 1.0 / 30.0;
+    const double first_frame_counts = kOpen * (1.0 - std::exp(-gain * frame_s));
+    scene.step_until(scene.time_s() + frame_s);
+    const std::int32_t after_frame = f3_start - scene.hand().motor_counts()[2];
+    scene.step_until(scene.time_s() + 1.0);
+    const std::int32_t after_1s = f3_start - scene.hand().motor_counts()[2];
+    if (holding_nm > 0.0) {
+      EXPECT_LE(after_frame, first_frame_counts * 1.2 + 10) << "opens no faster than its motor";
+      EXPECT_NEAR(after_1s, kOpen, 30) << "stops at its target under the squeeze";
+      EXPECT_GT(scenes::total_hand_normal_force(scene), 1.0) << "still squeezed";
+    } else {
+      EXPECT_GT(after_1s, 3 * kOpen) << "a back-drivable F3 is pushed open past its target";
+    }
   }
 }
 

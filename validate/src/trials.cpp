@@ -93,7 +93,9 @@ HoldProbe hold_probe(const std::string& scenario, const Overrides& own, const Ch
   request.task_driver = [&probe, hold_s](sim::TaskPhase& phase) {
     sim::Scene& scene = phase.scene;
     const double lift_dz = scene.hand().wrist_offset_m().z();
-    const double start_z = scene.config().object_pose.translation().z();
+    // From where the lift started: an object the closing fingers shifted on the table has not
+    // slipped (the can at 2.4 N*m sat 0.85 mm higher once squeezed, before any lift).
+    const double start_z = phase.object_z_before_lift_m;
     const auto object_in_palm = [&scene] {
       return Eigen::Isometry3d(scene.hand().palm_pose().inverse() * scene.object_pose());
     };

@@ -110,8 +110,9 @@ class HandBody {
   static int knuckle_link(int finger);  // -1 for F3
 
  private:
-  // The worm's static friction (hand_config.hpp): which way it holds the proximal joint.
-  enum class WormHold : std::uint8_t { AgainstOpening, AgainstClosing, Released };
+  // The worm's static friction (hand_config.hpp): holding the proximal against opening while
+  // the puck pushes closed, or moving it at the motor's pace while it drives open.
+  enum class WormHold : std::uint8_t { AgainstOpening, DrivingOpen, Released };
   struct FingerState {
     bool broken_away = false;
     double over_breakaway_s = 0.0;
@@ -120,6 +121,7 @@ class HandBody {
     double integral_rad_s = 0.0;           // the puck PID's integral of the proximal error
     double explicit_torque_nm = 0.0;       // applied as a joint torque in the last step
     double filtered_speed_rad_s = 0.0;     // proximal joint speed, low-passed (stall detection)
+    bool pressed = false;                  // a link of this finger pressed something last step
     WormHold worm_hold = WormHold::Released;
     double worm_lock_rad = 0.0;  // the angle the worm holds the proximal at
   };
@@ -135,7 +137,8 @@ class HandBody {
   void build(World& world);
   void add_collider(World& world, int link, btCollisionShape* shape, bool touches);
   void drive_finger(int finger, double dt_s);
-  void hold_worm(std::size_t k, WormHold hold, double q2, double dt_s);
+  // opening_rad: how far the motor turns the worm open this step (driving open only).
+  void hold_worm(std::size_t k, WormHold hold, double q2, double opening_rad, double dt_s);
   // The puck PID at the proximal joint: output clamped at the finger's limit (N*m, closing > 0).
   struct PidOutput {
     double torque_nm;
@@ -143,6 +146,8 @@ class HandBody {
   };
   PidOutput pid(FingerState& f, double error, double dt_s);
   void drive_proximal(int finger, FingerState& f, double error, double dt_s);
+  // Whether a drive pushing closed at its limit is a torque source (see drive_proximal).
+  bool acts_as_torque_source(const FingerState& f) const;
   void drive_wrist(double dt_s);
 
   World& world_;

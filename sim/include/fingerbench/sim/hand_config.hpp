@@ -31,8 +31,9 @@ struct HandMassConfig {
 // HOLD = 0 "because they're not backdrivable"): a load on the link cannot turn the motor. Modelled
 // as what it is, static friction in the drive that resists only motion the motor is not driving:
 // while the puck pushes a finger closed (error >= 0) the proximal joint cannot be pushed open, and
-// while it drives it open the joint cannot be pushed closed, up to worm_holding_torque_nm. The
-// motor's own torque is unchanged by it, so a blocked finger squeezes with its limit.
+// while it drives it open the joint cannot be pushed closed, nor open faster than the motor turns
+// the worm (the velocity row's speed law), up to worm_holding_torque_nm. The motor's own torque
+// is unchanged by it, so a blocked finger squeezes with its limit.
 struct FingerDriveConfig {
   double default_torque_limit_nm = 0.5;  // at the proximal joint (estimate, notes use 0.4-1.2)
   // One drive ceiling for every scenario: the largest torque limit the drive can apply at a

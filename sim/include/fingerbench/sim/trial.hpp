@@ -87,6 +87,7 @@ struct TaskPhase {
   core::EventSink& events;
   core::TaskConfig config;
   std::function<bool(const core::TaskOutcome&)> after_tick;
+  double object_z_before_lift_m = 0.0;  // world z of the object when the lift started
 };
 struct TaskPhaseResult {
   core::TaskOutcome outcome;
