@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <cstdint>
+#include <memory>
 
 #include "physics_scenes.hpp"
 
@@ -189,17 +190,24 @@ TEST(PhysicsDrive, AFingerStalledJustShortOfItsTargetWindsUpToItsLimit) {
     EXPECT_NEAR(scene.hand().proximal_drive_torque_nm(f), 0.4, 1e-6) << "finger " << f;
 }
 
+// F3 closed on the tin with a light limit (0.1 N*m), then F1 and F2 raised to 0.8 N*m.
+std::unique_ptr<Scene> f3_under_squeeze(double worm_holding_torque_nm) {
+  SceneConfig config = tin_scene(0.5);
+  config.hand.drive.worm_holding_torque_nm = worm_holding_torque_nm;
+  auto scene = std::make_unique<Scene>(config);
+  close_hand(*scene, 0.1);
+  scene->hand().set_torque_limit(1, 0.8);
+  scene->hand().set_torque_limit(2, 0.8);
+  return scene;
+}
+
 // The worm drive is not back-drivable: F3 closed with a light limit is not pushed open by F1 and
 // F2 squeezing 8x harder, while a back-drivable drive (worm_holding_torque_nm = 0) gives way.
 TEST(PhysicsDrive, TheWormHoldsAFingerAgainstLoadsAboveItsLimit) {
   for (double holding_nm : {10.0, 0.0}) {
-    SceneConfig config = tin_scene(0.5);
-    config.hand.drive.worm_holding_torque_nm = holding_nm;
-    Scene scene(config);
-    close_hand(scene, 0.1);
+    std::unique_ptr<Scene> squeezed = f3_under_squeeze(holding_nm);
+    Scene& scene = *squeezed;
     const double q3 = scene.hand().joint_angles().proximal_rad[2];
-    scene.hand().set_torque_limit(1, 0.8);
-    scene.hand().set_torque_limit(2, 0.8);
     scene.step_until(scene.time_s() + 1.0);
     const double opened = q3 - scene.hand().joint_angles().proximal_rad[2];
     if (holding_nm > 0.0)
@@ -215,19 +223,15 @@ TEST(PhysicsDrive, TheWormHoldsAFingerAgainstLoadsAboveItsLimit) {
 // pushed ~700 counts open in one tactile frame, the chatter of the task's pressures).
 TEST(PhysicsDrive, AFingerDrivenOpenOpensAtItsMotorsPaceNotTheLoads) {
   for (double holding_nm : {10.0, 0.0}) {
-    SceneConfig config = tin_scene(0.5);
-    config.hand.drive.worm_holding_torque_nm = holding_nm;
-    Scene scene(config);
-    close_hand(scene, 0.1);
-    scene.hand().set_torque_limit(1, 0.8);
-    scene.hand().set_torque_limit(2, 0.8);
+    std::unique_ptr<Scene> squeezed = f3_under_squeeze(holding_nm);
+    Scene& scene = *squeezed;
     core::MotorCounts target = scenes::close_all();  // F1 and F2 keep squeezing
     const std::int32_t f3_start = scene.hand().motor_counts()[2];
     constexpr std::int32_t kOpen = 200;
     target[2] = f3_start - kOpen;
     scene.hand().command_counts(target);
     // The motor's pace: the velocity row's law, v = speed_gain * error, at most this in a frame.
-    const double gain = config.hand.drive.speed_gain_per_s;
+    const double gain = scene.hand().config().drive.speed_gain_per_s;
     const double frame_s = 1.0 / 30.0;
     const double first_frame_counts = kOpen * (1.0 - std::exp(-gain * frame_s));
     scene.step_until(scene.time_s() + frame_s);
