@@ -47,9 +47,10 @@ tactile:
   layer_thickness_mm: 3
   layer_exponent: 0.5
 table:
-  # A 40 mm pedestal under the box, so that the fingers closing from above pass beside it (on
-  # the full table they stopped against it at 6 deg).
-  half_extent_m: 0.02
+  # A 20 mm pedestal under the box, so that the fingers closing from above pass beside it (on
+  # the full table they stopped against it at 6 deg; on a 40 mm pedestal, at ~106,500 counts
+  # before touching the box, since the fingertips pass under it within 20 mm of its axis).
+  half_extent_m: 0.01
   thickness_m: 0.2
 path:
   # 14 mm across the hand towards F3 with a 14 deg rotation about the palm's -x (the fingers'

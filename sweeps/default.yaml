@@ -19,7 +19,7 @@
 # Objects: the paper's three (the tin, the plastic ball, the box with the lead ball) and the soda
 # can, presented as the paper scenarios do (scenarios/paper-*.yaml say why): standing objects
 # from the side on the table, the ball on a 20 mm stand with F1/F2 opposite F3 (spread 0), the
-# box from above on a pedestal; each at its catalogue mass and friction. Left out: the wooden
+# box from above on a 20 mm pedestal; each at its catalogue mass and friction. Left out: the wooden
 # block (the planner's path ends at 4 mm, F3's contact past its fingertip), and the old friction
 # (0.3/0.5/0.8) and mass axes, to keep the main job under 6 minutes on 2 cores: one object at one
 # friction is 4 x 3 x 5 x 3 = 180 trials. Measured (README): the three objects without the box
@@ -41,7 +41,7 @@ axes:
       object: [tin, plastic-ball, box-lead-ball, soda-can]
       hand.presentation: [side, side, top, side]
       hand.spread_deg: [0, 0, 0, 0]
-      table.half_extent_m: [0.5, 0.01, 0.02, 0.5]
+      table.half_extent_m: [0.5, 0.01, 0.01, 0.5]
       table.thickness_m: [0.05, 0.2, 0.2, 0.05]
   - grid:
       planner.bias_counts: [0, -40, -80, -160]

@@ -156,8 +156,11 @@ Overrides default_presentation(const std::string& object) {
                        {"table.half_extent_m", "0.01"},
                        {"table.thickness_m", "0.2"}});
   } else if (object == "box-lead-ball") {
+    // A 20 mm pedestal: closing from above, the fingertips pass under the box within 20 mm of
+    // its axis, and a 40 mm pedestal stopped them at ~106,500 counts before any touched the box
+    // (the box was caught only during the lift, by F1 and F3, 15 mm down).
     o.insert(o.end(), {{"hand.presentation", "top"},
-                       {"table.half_extent_m", "0.02"},
+                       {"table.half_extent_m", "0.01"},
                        {"table.thickness_m", "0.2"}});
   } else {
     o.insert(o.end(), {{"hand.presentation", "side"}});
