@@ -4,7 +4,9 @@
 #include <cmath>
 #include <cstdint>
 #include <memory>
+#include <string>
 
+#include "fingerbench/sim/trial.hpp"
 #include "physics_scenes.hpp"
 
 namespace fingerbench::sim {
@@ -244,6 +246,40 @@ TEST(PhysicsDrive, AFingerDrivenOpenOpensAtItsMotorsPaceNotTheLoads) {
       EXPECT_GT(scenes::total_hand_normal_force(scene), 1.0) << "still squeezed";
     } else {
       EXPECT_GT(after_1s, 3 * kOpen) << "a back-drivable F3 is pushed open past its target";
+    }
+  }
+}
+
+// The catalogue's box, grasped from above on a pedestal: the closing fingertips pass under the
+// box within 20 mm of its axis. On a 20 mm pedestal all three fingers close on the box and it
+// rises with the palm; on a 40 mm one they stall on the pedestal before touching it (measured:
+// ~106,500 counts, no force on the box) and it is caught during the lift by two fingers, 9 mm
+// late.
+TEST(PhysicsGrasp, TheBoxsPedestalMustLetTheFingertipsPassUnderTheBox) {
+  for (const char* half_extent_m : {"0.01", "0.02"}) {
+    TrialRequest request;
+    request.scenario = "default";
+    request.overrides = {{"object", "box-lead-ball"},  {"hand.presentation", "top"},
+                         {"hand.spread_deg", "0"},     {"table.half_extent_m", half_extent_m},
+                         {"table.thickness_m", "0.2"}, {"policy", "open-loop"}};
+    int pressing = 0;
+    double lag_mm = 0.0;
+    request.task_driver = [&](TaskPhase& phase) {
+      Scene& scene = phase.scene;
+      for (int f = 1; f <= core::kFingerCount; ++f)
+        pressing += scene.finger_normal_force_n(f) > 0.5 ? 1 : 0;
+      const double rise = scene.object_pose().translation().z() - phase.object_z_before_lift_m;
+      lag_mm = 1e3 * (scene.hand().wrist_offset_m().z() - rise);
+      return TaskPhaseResult{};
+    };
+    run_trial(request);
+    if (std::string(half_extent_m) == "0.01") {
+      EXPECT_EQ(pressing, 3) << "all three fingers on the box";
+      EXPECT_LT(std::abs(lag_mm), 1.0) << "the box rises with the palm";
+    } else {
+      EXPECT_TRUE(pressing < 3 && lag_mm > 5.0)
+          << "on the 40 mm pedestal the grasp was expected to miss: " << pressing
+          << " fingers pressing, lag " << lag_mm << " mm";
     }
   }
 }
