@@ -88,11 +88,16 @@ constexpr double kStallFilterS = 0.02;
 // A joint-limit bound far outside any joint range: that side of the worm lock is off.
 constexpr double kOpenBound = 100.0;
 
-// Joint servo shared by every motor: velocity target proportional to the error (capped), pushing
-// with at most max_torque (the row's impulse bound).
+// The motors' speed law: a velocity proportional to the error, capped.
+double motor_speed(double error, double speed_gain, double max_speed) {
+  return std::clamp(speed_gain * error, -max_speed, max_speed);
+}
+
+// Joint servo shared by every motor: the velocity target of motor_speed, pushing with at most
+// max_torque (the row's impulse bound).
 void servo(btMultiBodyJointMotor* m, double error, double speed_gain, double max_speed,
            double max_torque, double dt) {
-  const double v = std::clamp(speed_gain * error, -max_speed, max_speed);
+  const double v = motor_speed(error, speed_gain, max_speed);
   m->setPositionTarget(0.0, 0.0);
   m->setVelocityTarget(v, 1.0);
   m->setMaxAppliedImpulse(std::max(0.0, max_torque) * dt);
@@ -576,9 +581,9 @@ void HandBody::drive_finger(int finger, double dt_s) {
   if (!f.broken_away) {
     const double error = std::clamp(kin::proximal_rad(counts), 0.0, kin::kProximalMaxRad) - q2;
     drive_proximal(finger, f, error, dt_s);
-    // The motor turns open at the velocity row's pace, the same law the row drives it with.
+    // The motor turns open at the pace the velocity row drives it with.
     const double opening_rad =
-        std::min(d.max_speed_rad_s, d.speed_gain_per_s * std::max(0.0, -error)) * dt_s;
+        std::max(0.0, -motor_speed(error, d.speed_gain_per_s, d.max_speed_rad_s)) * dt_s;
     hold_worm(k, error >= 0.0 ? WormHold::AgainstOpening : WormHold::DrivingOpen, q2, opening_rad,
               dt_s);
     distal_motor_[k]->setVelocityTarget(0.0, 1.0);
