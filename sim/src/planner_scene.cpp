@@ -224,26 +224,27 @@ double ContactScene::link_distance(int finger, kin::Link link, const kin::JointA
   return impl_->box_distance(impl_->box(link), pose, object_pose, nullptr, nullptr);
 }
 
+FingerContact ContactScene::link_contact(int finger, kin::Link link, const kin::JointAngles& q,
+                                         const Eigen::Isometry3d& object_pose) const {
+  const Eigen::Isometry3d frame = kin::link_pose(impl_->hand, finger, link, q);
+  Eigen::Vector3d on_box = Eigen::Vector3d::Zero();
+  Eigen::Vector3d on_object = Eigen::Vector3d::Zero();
+  FingerContact c;
+  c.distance_m = impl_->box_distance(impl_->box(link), frame * impl_->offset(link), object_pose,
+                                     &on_box, &on_object);
+  c.link = link;
+  // FCL 0.7 reports nearest points in the world (here: palm) frame.
+  c.along_link_m = (frame.inverse() * on_box).x();
+  c.on_link = on_box;
+  c.on_object = object_pose.inverse() * on_object;
+  return c;
+}
+
 FingerContact ContactScene::finger_contact(int finger, const kin::JointAngles& q,
                                            const Eigen::Isometry3d& object_pose) const {
-  FingerContact best;
-  best.distance_m = std::numeric_limits<double>::infinity();
-  for (kin::Link link : {kin::Link::Proximal, kin::Link::Distal}) {
-    const Eigen::Isometry3d frame = kin::link_pose(impl_->hand, finger, link, q);
-    Eigen::Vector3d on_box = Eigen::Vector3d::Zero();
-    Eigen::Vector3d on_object = Eigen::Vector3d::Zero();
-    const double d = impl_->box_distance(impl_->box(link), frame * impl_->offset(link), object_pose,
-                                         &on_box, &on_object);
-    if (d < best.distance_m) {
-      best.distance_m = d;
-      best.link = link;
-      // FCL 0.7 reports nearest points in the world (here: palm) frame.
-      best.along_link_m = (frame.inverse() * on_box).x();
-      best.on_link = on_box;
-      best.on_object = object_pose.inverse() * on_object;
-    }
-  }
-  return best;
+  const FingerContact proximal = link_contact(finger, kin::Link::Proximal, q, object_pose);
+  const FingerContact distal = link_contact(finger, kin::Link::Distal, q, object_pose);
+  return distal.distance_m < proximal.distance_m ? distal : proximal;
 }
 
 const kin::HandGeometry& ContactScene::hand() const { return impl_->hand; }

@@ -136,16 +136,16 @@ PlanWaypoint roll_step(const ContactScene& scene, const PlanWaypoint& previous,
     for (std::size_t k = 0; k < core::kFingerCount; ++k) {
       guess.counts[k] = previous.touch_counts[k] + increments.counts[k];
     }
-    auto solve = [&](const RollingGuess& from, const std::array<bool, 3>& wraps) {
-      return solve_rolling_step(scene, previous.object_pose, touch_counts_of(previous),
-                                previous.contacts, spread, motion, from, -options.squeeze_m, wraps);
+    auto solve = [&](const RollingGuess& from, const std::array<FingerContact, 3>& contacts,
+                     const std::array<bool, 3>& wraps) {
+      return solve_rolling_step(scene, previous.object_pose, touch_counts_of(previous), contacts,
+                                spread, motion, from, -options.squeeze_m, wraps);
     };
-    RollingSolution solution = solve(guess, {});
+    RollingSolution solution = solve(guess, previous.contacts, {});
     // A contact that moved to the finger's other link (a primitive change) is solved again from
-    // the first solution (its old point still enters the slide residual: releasing it let the
-    // tin spin about its axis). A finger that closes as it touches with both links (or reaches
-    // its other link in the step) wraps the object:
-    // squeezing at its torque limit, it presses the object into the crook between its links
+    // the first solution, rolling on the new link (below). A finger that closes as it touches
+    // with both links (or reaches its other link in the step) wraps the object: squeezing at
+    // its torque limit, it presses the object into the crook between its links
     // rather than letting one of them leave (grasp-physics.md 1.4: with only one contact per
     // finger the normals of a squeezed grasp do not balance, and the physical object moves to
     // where they do).
@@ -160,7 +160,23 @@ PlanWaypoint roll_step(const ContactScene& scene, const PlanWaypoint& previous,
       wraps[k] = closes && (wrapped_before[k] || !keeps_link[k]);
     }
     if (keeps_link != std::array<bool, 3>{true, true, true} || wraps != std::array<bool, 3>{}) {
-      solution = solve(solution.solved, wraps);
+      // Such a finger rolls on its new link from the step's start: the link's nearest point then
+      // (a fraction of a millimetre off) is the one that touches through the step, and the point
+      // it leaves separates, constraining nothing. Keeping the old point in the slide residual
+      // tilted the tin about the palm normal at the change (0.36 deg, F1 and F2 750 counts
+      // apart) with a sign set by micrometres of the grasp's pose; dropping the contact's
+      // residual altogether left the tin free to spin about its axis.
+      std::array<FingerContact, 3> rolling = previous.contacts;
+      const kin::JointAngles q_a = kin::joint_angles(touch_counts_of(previous));
+      for (int f = 1; f <= core::kFingerCount; ++f) {
+        const auto k = static_cast<std::size_t>(f - 1);
+        if (keeps_link[k] || wraps[k]) continue;
+        const kin::Link other = previous.contacts[k].link == kin::Link::Proximal
+                                    ? kin::Link::Distal
+                                    : kin::Link::Proximal;
+        rolling[k] = scene.link_contact(f, other, q_a, previous.object_pose);
+      }
+      solution = solve(solution.solved, rolling, wraps);
     }
     require_in_joint_range(solution.solved.counts, i);
     w.object_pose = solution.object_pose;

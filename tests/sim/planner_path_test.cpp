@@ -149,11 +149,32 @@ TEST(Planner, MovingTowardsF3OpensF3AndClosesF1F2) {
 
 TEST(Planner, F3ContactMovesTowardsItsFingertipOnTheAcrossTranslation) {
   const Scenario s = tin_scenario();
-  const Plan plan = plan_path(s.object, nominal(s), translation({0.0, -0.015, 0.0}, 15));
+  // 14 mm: at 15 mm F3's contact ends within 0.1 mm of the fingertip, where the path is
+  // infeasible.
+  const Plan plan = plan_path(s.object, nominal(s), translation({0.0, -0.014, 0.0}, 14));
   const FingerContact& first = plan.waypoints.front().contacts[2];
   const FingerContact& last = plan.waypoints.back().contacts[2];
   EXPECT_EQ(last.link, kin::Link::Distal);
   EXPECT_GT(last.along_link_m, first.along_link_m + 0.005);
+}
+
+TEST(Planner, MirrorFingersStayMirroredThroughAChangeOfLink) {
+  // The tin 3.2 mm nearer the palm than nominal, where a physical grasp seats it: F1 and F2 roll
+  // from their distal links onto their proximal ones in the first step. They mirror each other
+  // about the tin's mid-plane, so a grasp pose 20 um off that plane may part their plans by
+  // about that much, not more: 10 counts (~15 um at the contact). Holding the object to the
+  // distal links' old points instead tilted it about the palm normal: 85 counts apart at step 4.
+  Scenario s = tin_scenario();
+  s.pose.translation() = Eigen::Vector3d(2e-5, 1.3e-4, 0.10978);
+  const Grasp g = nominal(s);
+  const Plan plan = plan_path(s.object, g, translation({0.0, -0.004, 0.0}, 4));
+  ASSERT_EQ(plan.waypoints.size(), 5u) << plan.truncation;
+  ASSERT_EQ(plan.waypoints.front().contacts[0].link, kin::Link::Distal);
+  ASSERT_EQ(plan.waypoints.back().contacts[0].link, kin::Link::Proximal);
+  for (std::size_t i = 1; i < plan.waypoints.size(); ++i) {
+    const core::MotorCounts& c = plan.waypoints[i].counts;
+    EXPECT_NEAR(c[0] - g.counts[0], c[1] - g.counts[1], 10) << "waypoint " << i;
+  }
 }
 
 TEST(Planner, ErrorModelAtZeroIsExact) {

@@ -183,8 +183,12 @@ class ContactScene {
   double link_distance(int finger, core::kinematics::Link link,
                        const core::kinematics::JointAngles& q,
                        const Eigen::Isometry3d& object_pose) const;
-  // Minimum over the proximal and distal links, and which link and where (along its x; nearest
-  // points; slide_m is left 0).
+  // The nearest points of one link of finger (1..3) and the object, their signed distance and
+  // where along the link (slide_m is left 0).
+  FingerContact link_contact(int finger, core::kinematics::Link link,
+                             const core::kinematics::JointAngles& q,
+                             const Eigen::Isometry3d& object_pose) const;
+  // link_contact of the nearer of the proximal and distal links.
   FingerContact finger_contact(int finger, const core::kinematics::JointAngles& q,
                                const Eigen::Isometry3d& object_pose) const;
   double finger_distance(int finger, const core::kinematics::JointAngles& q,
