@@ -6,7 +6,20 @@ namespace fingerbench::core {
 
 TaskLoop::TaskLoop(Hand& hand, Policy& policy, std::span<const MotorCounts> trajectory,
                    EventSink& events, const TaskConfig& config)
-    : hand_(hand), policy_(policy), trajectory_(trajectory), events_(events), config_(config) {
+    : TaskLoop(hand, policy, trajectory, nullptr, events, config) {}
+
+TaskLoop::TaskLoop(Hand& hand, Policy& policy, Waypoints& trajectory, EventSink& events,
+                   const TaskConfig& config)
+    : TaskLoop(hand, policy, {}, &trajectory, events, config) {}
+
+TaskLoop::TaskLoop(Hand& hand, Policy& policy, std::span<const MotorCounts> span, Waypoints* source,
+                   EventSink& events, const TaskConfig& config)
+    : hand_(hand),
+      policy_(policy),
+      span_trajectory_(span),
+      trajectory_(source != nullptr ? *source : span_trajectory_),
+      events_(events),
+      config_(config) {
   if (!(config_.tactile_rate_hz > 0.0))
     throw std::invalid_argument("task: tactile_rate_hz must be > 0");
   if (!(config_.timeout_s > 0.0)) throw std::invalid_argument("task: timeout_s must be > 0");
@@ -28,7 +41,10 @@ Observation TaskLoop::observe(double now_s) {
   for (int f = 1; f <= kFingerCount; ++f)
     obs.torque_limit_nm[static_cast<std::size_t>(f - 1)] = hand_.torque_limit(f);
   obs.waypoints_done = outcome_.waypoints_done;
-  obs.waypoint_count = trajectory_.size();
+  // Policies ask only whether there is a next waypoint (waypoints_done < waypoint_count): a lazy
+  // source answers by producing it, and the count below includes it exactly when it exists.
+  trajectory_.has(outcome_.waypoints_done);
+  obs.waypoint_count = trajectory_.known_count();
   return obs;
 }
 
@@ -74,8 +90,8 @@ bool TaskLoop::tick(double now_s) {
     }
     hand_.increment_torque(f + 1, delta);
   }
-  if (cmd.advance && outcome_.waypoints_done < trajectory_.size()) {
-    hand_.command_positions(trajectory_[outcome_.waypoints_done]);
+  if (cmd.advance && outcome_.waypoints_done < obs.waypoint_count) {
+    hand_.command_positions(trajectory_.at(outcome_.waypoints_done));
     ++outcome_.waypoints_done;
   }
   ++tick_index_;
@@ -101,6 +117,12 @@ bool TaskLoop::tick(double now_s) {
 TaskOutcome run_task(Hand& hand, Clock& clock, Policy& policy,
                      std::span<const MotorCounts> trajectory, EventSink& events,
                      const TaskConfig& config) {
+  SpanWaypoints source(trajectory);
+  return run_task(hand, clock, policy, source, events, config);
+}
+
+TaskOutcome run_task(Hand& hand, Clock& clock, Policy& policy, Waypoints& trajectory,
+                     EventSink& events, const TaskConfig& config) {
   TaskLoop loop(hand, policy, trajectory, events, config);
   loop.start(clock.now_s());
   while (loop.tick(clock.now_s())) clock.sleep_until(loop.next_tick_s());

@@ -22,6 +22,8 @@ struct Observation {
   MotorCounts positions{};
   FingerValues torque_limit_nm{};  // current torque limit per finger
   std::size_t waypoints_done = 0;  // waypoints already commanded
+  // The waypoints known to exist (Waypoints::known_count): the whole trajectory's, or a lazy
+  // source's so far; waypoints_done < waypoint_count exactly when a next waypoint exists.
   std::size_t waypoint_count = 0;
 };
 

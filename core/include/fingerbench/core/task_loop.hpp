@@ -1,7 +1,8 @@
 #pragma once
 // The 30 Hz task loop: runs a finger joint trajectory (waypoints in motor counts) through a
-// policy on a hand. TaskLoop::tick() is one tactile frame (read, decide, command) so that drivers
-// can step it by hand (a simulator interleaving physics, a test); run_task() paces it with a clock.
+// policy on a hand, pulling each waypoint from a core::Waypoints source when it gets to it.
+// TaskLoop::tick() is one tactile frame (read, decide, command) so that drivers can step it by hand
+// (a simulator interleaving physics, a test); run_task() paces it with a clock.
 #include <cstddef>
 #include <cstdint>
 #include <limits>
@@ -11,6 +12,7 @@
 #include "fingerbench/core/hand.hpp"
 #include "fingerbench/core/policy.hpp"
 #include "fingerbench/core/types.hpp"
+#include "fingerbench/core/waypoints.hpp"
 
 namespace fingerbench::core {
 
@@ -51,6 +53,13 @@ class TaskLoop {
  public:
   TaskLoop(Hand& hand, Policy& policy, std::span<const MotorCounts> trajectory, EventSink& events,
            const TaskConfig& config = {});
+  // `trajectory` must outlive the loop. Each frame asks it whether the next waypoint exists (a
+  // lazy source produces that one), so Observation::waypoint_count tells the policy what the
+  // whole trajectory would.
+  TaskLoop(Hand& hand, Policy& policy, Waypoints& trajectory, EventSink& events,
+           const TaskConfig& config = {});
+  TaskLoop(const TaskLoop&) = delete;  // trajectory_ may refer to span_trajectory_
+  TaskLoop& operator=(const TaskLoop&) = delete;
 
   // Resets the policy on the hand's current frame; the first tick is due at t0_s.
   void start(double t0_s);
@@ -61,12 +70,16 @@ class TaskLoop {
   const TaskOutcome& outcome() const { return outcome_; }
 
  private:
+  // The span's waypoints, or `source`'s when it is given.
+  TaskLoop(Hand& hand, Policy& policy, std::span<const MotorCounts> span, Waypoints* source,
+           EventSink& events, const TaskConfig& config);
   Observation observe(double now_s);
   void finish(TaskEnd end, int finger, double now_s, const FingerValues& p);
 
   Hand& hand_;
   Policy& policy_;
-  std::span<const MotorCounts> trajectory_;
+  SpanWaypoints span_trajectory_;  // the span constructor's source
+  Waypoints& trajectory_;
   EventSink& events_;
   TaskConfig config_;
   double period_s_;
@@ -80,5 +93,7 @@ class TaskLoop {
 TaskOutcome run_task(Hand& hand, Clock& clock, Policy& policy,
                      std::span<const MotorCounts> trajectory, EventSink& events,
                      const TaskConfig& config = {});
+TaskOutcome run_task(Hand& hand, Clock& clock, Policy& policy, Waypoints& trajectory,
+                     EventSink& events, const TaskConfig& config = {});
 
 }  // namespace fingerbench::core
