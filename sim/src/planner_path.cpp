@@ -1,7 +1,8 @@
 // The object path split into steps, each step rolled and checked (planner_step), and the error
-// model on top.
+// model on top; PathPlanner plans them one at a time, plan_path all of them.
 #include <algorithm>
 #include <array>
+#include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -133,105 +134,76 @@ std::vector<core::MotorCounts> Plan::trajectory() const {
   return out;
 }
 
-Plan plan_path(const objects::ObjectSpec& object, const Grasp& grasp, const ObjectPath& path,
-               const PlannerOptions& options, const PlannerErrorModel& errors) {
-  validate(errors);
-  require_finite(options.squeeze_m, "squeeze_m");
-  if (!(options.max_slide_per_step_m > 0.0) || !std::isfinite(options.max_slide_per_step_m)) {
-    throw std::invalid_argument("planner: max_slide_per_step_m must be > 0 and finite");
+// plan_path's loop state between steps: the previous waypoint, the solver's warm start, which
+// fingers wrap the object and the error model's random walk.
+struct PathPlanner::State {
+  State(const objects::ObjectSpec& object, const Grasp& grasp_in, const ObjectPath& path_in,
+        const PlannerOptions& options_in, const PlannerErrorModel& errors_in)
+      : grasp(grasp_in),
+        path(path_in),
+        options(options_in),
+        errors(errors_in),
+        steps(checked_step_count(path_in, options_in, errors_in)),
+        substeps(substeps_of(path_in, steps)),
+        whole_motion(detail::step_motion(path_in, steps)),
+        motion(detail::step_motion(path_in, steps * substeps)),
+        scene(object, options_in.hand, 1.0 + errors_in.size_error),
+        gauss(errors_in.seed) {
+    // Step 0: where the believed object is touched from the grasp. A failure here always throws:
+    // the grasp does not touch the object, so there is nothing to plan from.
+    previous.counts = grasp.counts;
+    previous.object_pose = grasp.object_pose;
+    for (int f = 1; f <= core::kFingerCount; ++f) {
+      previous.touch_counts[static_cast<std::size_t>(f - 1)] =
+          solve_touch(scene, f, grasp.counts, grasp.object_pose, options, 0);
+    }
+    touch0 = previous.touch_counts;
+    detail::find_contacts(scene, previous);
+
+    plan.planned_steps = steps;
+    plan.waypoints.reserve(static_cast<std::size_t>(steps) + 1);
+    plan.waypoints.push_back(previous);
+
+    // Warm start: each step's free components and count increments start from the previous
+    // step's.
+    increments.free = Eigen::VectorXd::Zero(motion.free_count());
+
+    // The substeps are checked for joint limits and contacts leaving their links; the sliding
+    // allowed per step is checked over the whole step.
+    substep_options = options;
+    substep_options.max_slide_per_step_m = std::numeric_limits<double>::infinity();
+
+    wrapped_before = detail::wrapping(scene, previous, -options.squeeze_m);
+    wrapped_after = wrapped_before;
+    record_queries();
   }
-  const int steps = path.step_count();
-  const int substeps = substeps_of(path, steps);
-  const detail::StepMotion whole_motion = detail::step_motion(path, steps);
-  const detail::StepMotion motion = detail::step_motion(path, steps * substeps);
-  const ContactScene scene(object, options.hand, 1.0 + errors.size_error);
-  const std::int32_t max_counts = kin::proximal_counts(kin::kProximalMaxRad);
 
-  // Step 0: where the believed object is touched from the grasp. A failure here always throws:
-  // the grasp does not touch the object, so there is nothing to plan from.
-  PlanWaypoint previous;
-  previous.counts = grasp.counts;
-  previous.object_pose = grasp.object_pose;
-  for (int f = 1; f <= core::kFingerCount; ++f) {
-    previous.touch_counts[static_cast<std::size_t>(f - 1)] =
-        solve_touch(scene, f, grasp.counts, grasp.object_pose, options, 0);
+  // The path's step count, after the checks plan_path makes before it (in its order).
+  static int checked_step_count(const ObjectPath& path, const PlannerOptions& options,
+                                const PlannerErrorModel& errors) {
+    validate(errors);
+    require_finite(options.squeeze_m, "squeeze_m");
+    if (!(options.max_slide_per_step_m > 0.0) || !std::isfinite(options.max_slide_per_step_m)) {
+      throw std::invalid_argument("planner: max_slide_per_step_m must be > 0 and finite");
+    }
+    return path.step_count();
   }
-  const auto touch0 = previous.touch_counts;
-  detail::find_contacts(scene, previous);
 
-  Plan plan;
-  plan.planned_steps = steps;
-  plan.waypoints.reserve(static_cast<std::size_t>(steps) + 1);
-  plan.waypoints.push_back(previous);
+  bool finished() const { return plan.truncated || plan.planned_through == steps; }
 
-  // Warm start: each step's free components and count increments start from the previous step's.
-  detail::RollingGuess increments;
-  increments.free = Eigen::VectorXd::Zero(motion.free_count());
-
-  // The substeps are checked for joint limits and contacts leaving their links; the sliding
-  // allowed per step is checked over the whole step.
-  PlannerOptions substep_options = options;
-  substep_options.max_slide_per_step_m = std::numeric_limits<double>::infinity();
-
-  // Which fingers wrap the object at `previous` and at the step's end (each waypoint's once).
-  std::array<bool, core::kFingerCount> wrapped_before =
-      detail::wrapping(scene, previous, -options.squeeze_m);
-  std::array<bool, core::kFingerCount> wrapped_after = wrapped_before;
-
-  GaussianSource gauss(errors.seed);
-  std::array<double, core::kFingerCount> accumulated_error{};
-  for (int i = 1; i <= steps; ++i) {
+  // Step i = planned_through + 1: appends its waypoint, or records the truncation.
+  void plan_next_step() {
+    const int i = plan.planned_through + 1;
+    plan.planned_through = i;
     PlanWaypoint w;
     try {
-      std::array<bool, core::kFingerCount> wrapped = wrapped_before;
-      bool whole = false;
-      if (substeps > 1) {
-        // The warm start scales with the step: the substeps' increments, times their number.
-        detail::RollingGuess whole_guess = increments;
-        for (double& c : whole_guess.counts) c *= substeps;
-        whole_guess.free *= substeps;
-        try {
-          const std::int32_t spread =
-              spread_at(grasp.counts[kSpread], path, static_cast<double>(i) / steps, i);
-          w = detail::roll_step(scene, previous, wrapped_before, spread, whole_motion, whole_guess,
-                                options, i);
-          detail::check_step(substep_options, previous, w, i, {});
-          wrapped_after = detail::wrapping(scene, w, -options.squeeze_m);
-          whole = wrapped_after == wrapped_before;
-          for (std::size_t k = 0; whole && k < core::kFingerCount; ++k)
-            whole = w.contacts[k].link == previous.contacts[k].link;
-        } catch (const PlanError&) {
-          whole = false;  // decided in substeps, which also name where it fails
-        }
-        if (whole) {
-          increments = whole_guess;
-          for (double& c : increments.counts) c /= substeps;
-          increments.free /= substeps;
-        }
-      }
-      if (!whole) {
-        w = previous;
-        wrapped_after = wrapped_before;
-        for (int j = 1; j <= substeps; ++j) {
-          const double sub_fraction = (i - 1 + static_cast<double>(j) / substeps) / steps;
-          const std::int32_t spread = spread_at(grasp.counts[kSpread], path, sub_fraction, i);
-          const PlanWaypoint before = w;
-          w = detail::roll_step(scene, before, wrapped_after, spread, motion, increments, options,
-                                i);
-          detail::check_step(substep_options, before, w, i, {});
-          wrapped_after = detail::wrapping(scene, w, -options.squeeze_m);
-          for (std::size_t k = 0; k < core::kFingerCount; ++k)
-            wrapped[k] = wrapped[k] || wrapped_after[k];
-        }
-      }
-      // The sliding over the whole step, as the perfect-planner check measures it.
-      plan.max_slide_m =
-          std::max(plan.max_slide_m, detail::check_step(options, previous, w, i, wrapped));
+      w = roll(i);
     } catch (const PlanError& e) {
+      record_queries();
       if (options.on_unreachable == UnreachablePolicy::Throw) throw;
       plan.truncated = true;
       plan.truncation = e.what();
-      break;
+      return;
     }
     for (std::size_t k = 0; k < core::kFingerCount; ++k) {
       accumulated_error[k] +=
@@ -245,10 +217,116 @@ Plan plan_path(const objects::ObjectSpec& object, const Grasp& grasp, const Obje
     plan.waypoints.push_back(w);
     previous = w;
     wrapped_before = wrapped_after;
+    record_queries();
   }
-  plan.fcl_queries = scene.queries();
-  plan.fcl_wall_s = scene.query_wall_s();
-  return plan;
+
+  // Step i rolled from `previous` (whole when nothing changes over it, else in substeps) and
+  // checked; throws PlanError where it is infeasible.
+  PlanWaypoint roll(int i) {
+    PlanWaypoint w;
+    std::array<bool, core::kFingerCount> wrapped = wrapped_before;
+    bool whole = false;
+    if (substeps > 1) {
+      // The warm start scales with the step: the substeps' increments, times their number.
+      detail::RollingGuess whole_guess = increments;
+      for (double& c : whole_guess.counts) c *= substeps;
+      whole_guess.free *= substeps;
+      try {
+        const std::int32_t spread =
+            spread_at(grasp.counts[kSpread], path, static_cast<double>(i) / steps, i);
+        w = detail::roll_step(scene, previous, wrapped_before, spread, whole_motion, whole_guess,
+                              options, i);
+        detail::check_step(substep_options, previous, w, i, {});
+        wrapped_after = detail::wrapping(scene, w, -options.squeeze_m);
+        whole = wrapped_after == wrapped_before;
+        for (std::size_t k = 0; whole && k < core::kFingerCount; ++k)
+          whole = w.contacts[k].link == previous.contacts[k].link;
+      } catch (const PlanError&) {
+        whole = false;  // decided in substeps, which also name where it fails
+      }
+      if (whole) {
+        increments = whole_guess;
+        for (double& c : increments.counts) c /= substeps;
+        increments.free /= substeps;
+      }
+    }
+    if (!whole) {
+      w = previous;
+      wrapped_after = wrapped_before;
+      for (int j = 1; j <= substeps; ++j) {
+        const double sub_fraction = (i - 1 + static_cast<double>(j) / substeps) / steps;
+        const std::int32_t spread = spread_at(grasp.counts[kSpread], path, sub_fraction, i);
+        const PlanWaypoint before = w;
+        w = detail::roll_step(scene, before, wrapped_after, spread, motion, increments, options, i);
+        detail::check_step(substep_options, before, w, i, {});
+        wrapped_after = detail::wrapping(scene, w, -options.squeeze_m);
+        for (std::size_t k = 0; k < core::kFingerCount; ++k)
+          wrapped[k] = wrapped[k] || wrapped_after[k];
+      }
+    }
+    // The sliding over the whole step, as the perfect-planner check measures it.
+    plan.max_slide_m =
+        std::max(plan.max_slide_m, detail::check_step(options, previous, w, i, wrapped));
+    return w;
+  }
+
+  void record_queries() {
+    plan.fcl_queries = scene.queries();
+    plan.fcl_wall_s = scene.query_wall_s();
+  }
+
+  const Grasp grasp;
+  const ObjectPath path;
+  const PlannerOptions options;
+  const PlannerErrorModel errors;
+  const int steps;
+  const int substeps;
+  const detail::StepMotion whole_motion;
+  const detail::StepMotion motion;
+  const ContactScene scene;
+  const std::int32_t max_counts = kin::proximal_counts(kin::kProximalMaxRad);
+  PlannerOptions substep_options;
+  PlanWaypoint previous;
+  std::array<std::int32_t, core::kFingerCount> touch0{};
+  Plan plan;
+  detail::RollingGuess increments;
+  // Which fingers wrap the object at `previous` and at the step's end (each waypoint's once).
+  std::array<bool, core::kFingerCount> wrapped_before{};
+  std::array<bool, core::kFingerCount> wrapped_after{};
+  GaussianSource gauss;
+  std::array<double, core::kFingerCount> accumulated_error{};
+  double steps_wall_s = 0.0;
+};
+
+PathPlanner::PathPlanner(const objects::ObjectSpec& object, const Grasp& grasp,
+                         const ObjectPath& path, const PlannerOptions& options,
+                         const PlannerErrorModel& errors)
+    : state_(std::make_unique<State>(object, grasp, path, options, errors)) {}
+PathPlanner::~PathPlanner() = default;
+PathPlanner::PathPlanner(PathPlanner&&) noexcept = default;
+PathPlanner& PathPlanner::operator=(PathPlanner&&) noexcept = default;
+
+bool PathPlanner::reach(std::size_t step) {
+  State& s = *state_;
+  if (s.plan.waypoints.size() <= step && !s.finished()) {
+    const auto start = std::chrono::steady_clock::now();
+    while (s.plan.waypoints.size() <= step && !s.finished()) s.plan_next_step();
+    s.steps_wall_s +=
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  }
+  return step < s.plan.waypoints.size();
+}
+
+bool PathPlanner::finished() const { return state_->finished(); }
+const Plan& PathPlanner::plan() const { return state_->plan; }
+Plan PathPlanner::release() && { return std::move(state_->plan); }
+double PathPlanner::steps_wall_s() const { return state_->steps_wall_s; }
+
+Plan plan_path(const objects::ObjectSpec& object, const Grasp& grasp, const ObjectPath& path,
+               const PlannerOptions& options, const PlannerErrorModel& errors) {
+  PathPlanner planner(object, grasp, path, options, errors);
+  planner.reach(static_cast<std::size_t>(planner.plan().planned_steps));
+  return std::move(planner).release();
 }
 
 }  // namespace fingerbench::sim

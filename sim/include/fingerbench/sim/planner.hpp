@@ -139,11 +139,14 @@ struct PlanWaypoint {
 struct Plan {
   std::vector<PlanWaypoint> waypoints;  // [0] = the grasp, [i] = after step i of the path
   int planned_steps = 0;                // steps of the path (waypoints.size() - 1 unless truncated)
-  bool truncated = false;
-  std::string truncation;         // the PlanError message that truncated the plan
-  std::uint64_t fcl_queries = 0;  // distance queries (link box x primitive) over the plan
-  double fcl_wall_s = 0.0;        // wall time spent in them
-  double max_slide_m = 0.0;       // the largest FingerContact::slide_m of the plan
+  bool truncated = false;               // a step within planned_through was infeasible
+  std::string truncation;               // the PlanError message that truncated the plan
+  std::uint64_t fcl_queries = 0;        // distance queries (link box x primitive) over the plan
+  double fcl_wall_s = 0.0;              // wall time spent in them
+  double max_slide_m = 0.0;             // the largest FingerContact::slide_m of the plan
+  // The last step the planner tried: planned_steps for a whole plan, the infeasible step of a
+  // truncated one, less for a PathPlanner not asked for the rest (nothing is known beyond it).
+  int planned_through = 0;
   std::vector<core::MotorCounts> trajectory() const;  // the counts of every waypoint
 };
 
@@ -217,6 +220,33 @@ core::MotorCounts nominal_grasp(const objects::ObjectSpec& object,
 // std::invalid_argument on an invalid path, error model or options.
 Plan plan_path(const objects::ObjectSpec& object, const Grasp& grasp, const ObjectPath& path,
                const PlannerOptions& options = {}, const PlannerErrorModel& errors = {});
+
+// plan_path a step at a time, for a caller that executes only the part of the path it reaches
+// (a trial whose task stops early): up to any step, the same waypoints, truncation and queries as
+// plan_path's. The constructor validates and plans step 0 (the grasp's touch counts), throwing
+// as plan_path does; reach() throws PlanError on an infeasible step under
+// UnreachablePolicy::Throw.
+class PathPlanner {
+ public:
+  PathPlanner(const objects::ObjectSpec& object, const Grasp& grasp, const ObjectPath& path,
+              const PlannerOptions& options = {}, const PlannerErrorModel& errors = {});
+  ~PathPlanner();
+  PathPlanner(PathPlanner&&) noexcept;
+  PathPlanner& operator=(PathPlanner&&) noexcept;
+
+  // Plans the steps up to `step` not planned yet; whether waypoint `step` exists (false past the
+  // path's end or a truncation before it).
+  bool reach(std::size_t step);
+  // Planned to the path's end, or truncated.
+  bool finished() const;
+  const Plan& plan() const;     // the plan so far
+  Plan release() &&;            // the plan so far, moved out
+  double steps_wall_s() const;  // wall time spent in reach() planning steps
+
+ private:
+  struct State;
+  std::unique_ptr<State> state_;
+};
 
 // Sensible defaults per object, from its shape: the object centred between the fingers with a
 // clearance above the palm, the spread, and the paper's kind of translation (across the hand,

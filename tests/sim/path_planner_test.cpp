@@ -1,0 +1,123 @@
+// The planner a step at a time (PathPlanner): step by step the same plan as plan_path's, bit for
+// bit, with nothing planned past the step asked for.
+#include <cstddef>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "fingerbench/sim/planner.hpp"
+#include "planner_test_objects.hpp"
+
+namespace fingerbench::sim {
+namespace {
+
+// The tin in the rolling grasp, moved far across the hand so that F3's contact leaves its
+// fingertip (the plan truncates part way), with a noisy, biased planner.
+struct Case {
+  objects::ObjectSpec object = test::tin();
+  Grasp grasp;
+  ObjectPath path;
+  PlannerOptions options;
+  PlannerErrorModel errors;
+};
+
+Case truncating_tin() {
+  Case c;
+  const Eigen::Isometry3d pose = test::lying_along_x({0.0, 0.0, 0.113});
+  c.grasp = {nominal_grasp(c.object, pose, 0.0), pose};
+  c.path.translation_m = Eigen::Vector3d(0.0, -0.06, 0.0);
+  c.path.steps = 60;
+  c.options.on_unreachable = UnreachablePolicy::Truncate;
+  c.errors.bias_counts = 3.0;
+  c.errors.noise_counts = 20.0;
+  c.errors.seed = 11;
+  return c;
+}
+
+PathPlanner planner_of(const Case& c) {
+  return PathPlanner(c.object, c.grasp, c.path, c.options, c.errors);
+}
+Plan plan_of(const Case& c) { return plan_path(c.object, c.grasp, c.path, c.options, c.errors); }
+
+void expect_same_waypoint(const PlanWaypoint& a, const PlanWaypoint& b, std::size_t i) {
+  EXPECT_EQ(a.counts, b.counts) << i;
+  EXPECT_EQ(a.touch_counts, b.touch_counts) << i;
+  EXPECT_TRUE(a.object_pose.matrix() == b.object_pose.matrix()) << i;  // bit for bit
+  for (std::size_t k = 0; k < a.contacts.size(); ++k) {
+    EXPECT_EQ(a.contacts[k].link, b.contacts[k].link) << i;
+    EXPECT_EQ(a.contacts[k].along_link_m, b.contacts[k].along_link_m) << i;
+    EXPECT_EQ(a.contacts[k].distance_m, b.contacts[k].distance_m) << i;
+    EXPECT_EQ(a.contacts[k].slide_m, b.contacts[k].slide_m) << i;
+  }
+}
+
+TEST(PathPlanner, StepByStepIsPlanPathsPlan) {
+  const Case c = truncating_tin();
+  const Plan whole = plan_of(c);
+  ASSERT_TRUE(whole.truncated);
+  ASSERT_GT(whole.waypoints.size(), 5u);
+  EXPECT_EQ(whole.planned_through, static_cast<int>(whole.waypoints.size()));  // the failing step
+
+  PathPlanner planner = planner_of(c);
+  EXPECT_EQ(planner.plan().planned_steps, 60);  // known before any step is planned
+  EXPECT_EQ(planner.plan().planned_through, 0);
+  std::size_t step = 0;
+  while (planner.reach(step)) {
+    EXPECT_EQ(planner.plan().waypoints.size(), step + 1);
+    EXPECT_EQ(planner.plan().planned_through, static_cast<int>(step));
+    ++step;
+  }
+  EXPECT_EQ(step, whole.waypoints.size());
+  EXPECT_TRUE(planner.finished());
+  EXPECT_FALSE(planner.reach(step + 10));  // nothing past a truncation
+  const Plan& stepped = planner.plan();
+  ASSERT_EQ(stepped.waypoints.size(), whole.waypoints.size());
+  for (std::size_t i = 0; i < whole.waypoints.size(); ++i)
+    expect_same_waypoint(stepped.waypoints[i], whole.waypoints[i], i);
+  EXPECT_TRUE(stepped.truncated);
+  EXPECT_EQ(stepped.truncation, whole.truncation);
+  EXPECT_EQ(stepped.planned_through, whole.planned_through);
+  EXPECT_EQ(stepped.fcl_queries, whole.fcl_queries);
+  EXPECT_EQ(stepped.max_slide_m, whole.max_slide_m);
+}
+
+TEST(PathPlanner, PlansNothingPastTheStepAskedFor) {
+  const Case c = truncating_tin();
+  const Plan whole = plan_of(c);
+  PathPlanner planner = planner_of(c);
+  ASSERT_TRUE(planner.reach(3));
+  const Plan& part = planner.plan();
+  EXPECT_EQ(part.waypoints.size(), 4u);
+  EXPECT_EQ(part.planned_through, 3);
+  EXPECT_FALSE(part.truncated);  // the truncation lies beyond what was planned
+  EXPECT_TRUE(part.truncation.empty());
+  EXPECT_FALSE(planner.finished());
+  EXPECT_LT(part.fcl_queries, whole.fcl_queries);
+  for (std::size_t i = 0; i < part.waypoints.size(); ++i)
+    expect_same_waypoint(part.waypoints[i], whole.waypoints[i], i);
+  EXPECT_TRUE(planner.reach(2));  // planned already
+  EXPECT_EQ(planner.plan().planned_through, 3);
+}
+
+TEST(PathPlanner, ThrowsAtTheInfeasibleStepAsPlanPathDoes) {
+  Case c = truncating_tin();
+  c.options.on_unreachable = UnreachablePolicy::Throw;
+  int plan_path_step = 0;
+  try {
+    plan_of(c);
+    FAIL() << "the path off F3's fingertip was planned";
+  } catch (const PlanError& e) {
+    plan_path_step = e.step();
+  }
+  PathPlanner planner = planner_of(c);
+  ASSERT_TRUE(planner.reach(static_cast<std::size_t>(plan_path_step - 1)));
+  try {
+    planner.reach(static_cast<std::size_t>(plan_path_step));
+    FAIL() << "the infeasible step was planned";
+  } catch (const PlanError& e) {
+    EXPECT_EQ(e.step(), plan_path_step);
+  }
+}
+
+}  // namespace
+}  // namespace fingerbench::sim
