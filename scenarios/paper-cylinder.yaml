@@ -34,7 +34,8 @@ tactile:
   layer_exponent: 0.5
 path:
   # 30 mm across the hand towards F1/F2 (palm -y): F3 follows and its contact moves towards its
-  # fingertip. The planner stops where F1 can open no further (~21 mm; recorded in params.plan).
+  # fingertip. The planner stops where F3's contact leaves its fingertip (step 15, ~15 mm;
+  # recorded in params.plan when the task gets that far: a trial plans only what it reaches).
   translate_m: [0.0, -0.03, 0.0]
   # Planned at 1 mm resolution, executed as ramps over 840 frames (28 s at 30 Hz, the paper's
   # t = 18-46 s), so a frame moves the object 0.036 mm.

@@ -17,6 +17,7 @@
 
 #include "args.hpp"
 #include "commands.hpp"
+#include "fingerbench/core/waypoints.hpp"
 #include "fingerbench/hw/bus_time_hand_model.hpp"
 #include "fingerbench/hw/puck_emulator.hpp"
 #include "fingerbench/hw/rt_loop.hpp"
@@ -111,7 +112,7 @@ constexpr std::chrono::microseconds kMaxBusWait{10000};
 void write_task_files(const std::filesystem::path& dir, const sim::TaskPhase& phase,
                       const core::Thresholds& thresholds, const std::string& policy) {
   std::filesystem::create_directories(dir);
-  io::write_trajectory(dir / "trajectory.csv", phase.trajectory);
+  io::write_trajectory(dir / "trajectory.csv", core::all_waypoints(phase.trajectory));
   io::write_thresholds_file(dir / "thresholds.yaml", thresholds);
   const sim::FingerDriveConfig& drive = phase.scene.hand().config().drive;
   char text[400];

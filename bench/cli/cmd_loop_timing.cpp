@@ -24,6 +24,7 @@
 #include "args.hpp"
 #include "commands.hpp"
 #include "fingerbench/core/task_loop.hpp"
+#include "fingerbench/core/waypoints.hpp"
 #include "fingerbench/hw/rt_loop.hpp"
 #include "fingerbench/sim/scene.hpp"
 #include "fingerbench/sim/sim_hand.hpp"
@@ -292,7 +293,10 @@ int loop_timing_sim(const Args& args) {
     rt.max_cycles = wanted_cycles - report.cycles;
     rt.reserve_cycles = static_cast<std::size_t>(rt.max_cycles);
     PhasedSimHand hand(phase.hand);
-    core::TaskLoop loop(hand, phase.policy, phase.trajectory, phase.events, phase.config);
+    // The trial plans its path as its task reaches it; here it is planned whole before the loop,
+    // so that no planner step (milliseconds, more in substeps) lands in a timed cycle.
+    const std::vector<core::MotorCounts> trajectory = core::all_waypoints(phase.trajectory);
+    core::TaskLoop loop(hand, phase.policy, trajectory, phase.events, phase.config);
     const double sim_start_s = phase.scene.time_s();
     loop.start(sim_start_s);
     hw::RealClock clock;

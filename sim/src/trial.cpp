@@ -14,6 +14,9 @@
 #include "fingerbench/core/kinematics.hpp"
 #include "fingerbench/core/policy_registry.hpp"
 #include "fingerbench/core/task_loop.hpp"
+#include "fingerbench/core/waypoints.hpp"
+#include "fingerbench/sim/planned_ramp.hpp"
+#include "fingerbench/sim/planner.hpp"
 #include "fingerbench/sim/scenario.hpp"
 #include "fingerbench/sim/sim_clock.hpp"
 #include "fingerbench/sim/sim_hand.hpp"
@@ -76,30 +79,6 @@ Eigen::Vector3d planned_relative_to_tips(const HandConfig& hand, const PlanWaypo
   for (int f = 1; f <= core::kFingerCount; ++f)
     c += kin::fingertip_pose(hand.geometry, f, q).translation();
   return w.object_pose.translation() - c / 3.0;
-}
-
-// The planner's waypoints (at its own resolution) executed as linear ramps of counts over
-// `executed_steps` frames for the whole path; a truncated plan ends the ramp where it ends.
-// Waypoint 0 (the grasp itself) is not repeated.
-std::vector<core::MotorCounts> ramp_trajectory(const Plan& plan, int planned_steps,
-                                               int executed_steps) {
-  std::vector<core::MotorCounts> out;
-  const auto last = static_cast<double>(plan.waypoints.size() - 1);
-  for (int j = 1; j <= executed_steps; ++j) {
-    const double u = static_cast<double>(j) * planned_steps / executed_steps;
-    if (u > last + 1e-9) break;
-    const auto i0 = static_cast<std::size_t>(std::floor(u));
-    const std::size_t i1 = std::min(i0 + 1, plan.waypoints.size() - 1);
-    const double w = u - static_cast<double>(i0);
-    core::MotorCounts c{};
-    for (std::size_t m = 0; m < c.size(); ++m) {
-      const double a = plan.waypoints[i0].counts[m];
-      const double b = plan.waypoints[i1].counts[m];
-      c[m] = static_cast<std::int32_t>(std::lround(a + w * (b - a)));
-    }
-    out.push_back(c);
-  }
-  return out;
 }
 
 std::vector<std::string> override_texts(const TrialRequest& r) {
@@ -250,26 +229,27 @@ TrialResult run_trial(const TrialRequest& request) {
   // lies, would rightly find no grasp): the trial is a drop, with no task.
   const bool held_after_lift = !left_behind && scene.any_finger_touching();
   const auto plan_start = std::chrono::steady_clock::now();
-  const auto unplanned = [&grasp](const std::string& why) {
-    return Plan{{PlanWaypoint{grasp.counts, grasp.object_pose, {}, {}}}, 0, true, why, 0, 0.0};
-  };
-  Plan plan = unplanned("not planned: the object was not lifted");
+  // The planner plans step 0 here and the rest as the task reaches it (PlannedRamp).
+  std::optional<PathPlanner> planner;
+  std::string not_planned = "not planned: the object was not lifted";
   if (held_after_lift) {
     try {
-      plan = plan_path(s.object, grasp, setup.path, planner_options, s.planner_errors);
+      planner.emplace(s.object, grasp, setup.path, planner_options, s.planner_errors);
     } catch (const PlanError& e) {
       // The grasp itself is infeasible for the planner (a finger cannot touch the object where
       // it now lies): nothing to execute, the hand holds the grasp as it is.
       if (e.step() != 0) throw;
-      plan = unplanned(std::string("not planned: ") + e.what());
+      not_planned = std::string("not planned: ") + e.what();
     }
   }
   planner_wall_s +=
       std::chrono::duration<double>(std::chrono::steady_clock::now() - plan_start).count();
-  const int planned_steps = std::max(1, plan.planned_steps);
+  const int planned_steps = planner ? std::max(1, planner->plan().planned_steps) : 1;
   const int executed_steps = s.executed_steps > 0 ? s.executed_steps : planned_steps;
-  const std::vector<core::MotorCounts> trajectory =
-      ramp_trajectory(plan, planned_steps, executed_steps);
+  core::SpanWaypoints no_trajectory;
+  std::optional<PlannedRamp> ramp;
+  if (planner) ramp.emplace(*planner, executed_steps);
+  core::Waypoints& trajectory = ramp ? static_cast<core::Waypoints&>(*ramp) : no_trajectory;
 
   // 4. The task: the policy at the tactile rate, physics in between.
   recorder.set_phase("task");
@@ -296,6 +276,13 @@ TrialResult run_trial(const TrialRequest& request) {
     task = request.task_driver ? request.task_driver(phase) : run_task_phase_simulated(phase);
   bool dropped = task.dropped || left_behind;
   const double task_end_s = scene.time_s();
+  // The plan as far as the task took it (PathPlanner::plan; the rest was never planned).
+  if (planner) planner_wall_s += planner->steps_wall_s();
+  const Plan plan = planner
+                        ? std::move(*planner).release()
+                        : Plan{.waypoints = {PlanWaypoint{grasp.counts, grasp.object_pose, {}, {}}},
+                               .truncated = true,
+                               .truncation = not_planned};
   const core::TaskOutcome& outcome = task.outcome;
 
   // 5. Hold still, then judge from ground truth.
@@ -355,7 +342,8 @@ TrialResult run_trial(const TrialRequest& request) {
   r.params["overrides"] = override_texts(request);
   r.params["plan"] = {{"planned_steps", plan.planned_steps},
                       {"executed_steps", executed_steps},
-                      {"trajectory_waypoints", trajectory.size()},
+                      {"trajectory_waypoints", trajectory.known_count()},
+                      {"planned_through", plan.planned_through},
                       {"truncated", plan.truncated},
                       {"truncation", plan.truncation},
                       {"waypoints_executed", done},

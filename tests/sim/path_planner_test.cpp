@@ -1,10 +1,18 @@
-// The planner a step at a time (PathPlanner): step by step the same plan as plan_path's, bit for
-// bit, with nothing planned past the step asked for.
+// The planner a step at a time (PathPlanner) and the ramp a trial's task reads from it
+// (PlannedRamp): step by step the same plan as plan_path's, bit for bit, with nothing planned
+// past the step asked for; the ramp's frames are those of the whole plan's ramp, and reading
+// frame j plans only the planner steps frame j lies between.
+#include <algorithm>
+#include <cmath>
 #include <cstddef>
+#include <cstdint>
 #include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 
+#include "fingerbench/core/waypoints.hpp"
+#include "fingerbench/sim/planned_ramp.hpp"
 #include "fingerbench/sim/planner.hpp"
 #include "planner_test_objects.hpp"
 
@@ -116,6 +124,60 @@ TEST(PathPlanner, ThrowsAtTheInfeasibleStepAsPlanPathDoes) {
     FAIL() << "the infeasible step was planned";
   } catch (const PlanError& e) {
     EXPECT_EQ(e.step(), plan_path_step);
+  }
+}
+
+// The ramp as the trial built it from the whole plan before it planned lazily: frame j at
+// u = j * planned / executed, linear between the planner waypoints around u, up to the plan's
+// last waypoint.
+std::vector<core::MotorCounts> whole_plan_ramp(const Plan& plan, int executed_steps) {
+  std::vector<core::MotorCounts> out;
+  const auto last = static_cast<double>(plan.waypoints.size() - 1);
+  for (int j = 1; j <= executed_steps; ++j) {
+    const double u = static_cast<double>(j) * plan.planned_steps / executed_steps;
+    if (u > last + 1e-9) break;
+    const auto i0 = static_cast<std::size_t>(std::floor(u));
+    const std::size_t i1 = std::min(i0 + 1, plan.waypoints.size() - 1);
+    const double w = u - static_cast<double>(i0);
+    core::MotorCounts c{};
+    for (std::size_t m = 0; m < c.size(); ++m) {
+      const double a = plan.waypoints[i0].counts[m];
+      const double b = plan.waypoints[i1].counts[m];
+      c[m] = static_cast<std::int32_t>(std::lround(a + w * (b - a)));
+    }
+    out.push_back(c);
+  }
+  return out;
+}
+
+TEST(PlannedRamp, FramesAreTheWholePlansRampEndingAtItsTruncation) {
+  const Case c = truncating_tin();
+  const Plan whole = plan_of(c);
+  // Fewer frames than steps, as many, a multiple, and a ratio that is no whole number.
+  for (const int executed : {25, 60, 180, 97}) {
+    PathPlanner planner = planner_of(c);
+    PlannedRamp ramp(planner, executed);
+    const std::vector<core::MotorCounts> frames = core::all_waypoints(ramp);
+    const std::vector<core::MotorCounts> expected = whole_plan_ramp(whole, executed);
+    EXPECT_EQ(frames, expected) << executed;
+    EXPECT_FALSE(frames.empty()) << executed;
+    EXPECT_LT(frames.size(), static_cast<std::size_t>(executed)) << executed;  // truncated
+    EXPECT_TRUE(planner.plan().truncated) << executed;
+  }
+}
+
+TEST(PlannedRamp, AFramePlansOnlyTheStepsItLiesBetween) {
+  const Case c = truncating_tin();
+  constexpr int kExecuted = 97;  // 60 planner steps
+  PathPlanner planner = planner_of(c);
+  PlannedRamp ramp(planner, kExecuted);
+  EXPECT_EQ(planner.plan().planned_through, 0);  // nothing before the task asks
+  for (const std::size_t frame : {0u, 1u, 8u, 15u}) {
+    ASSERT_TRUE(ramp.has(frame));
+    const int j = static_cast<int>(frame) + 1;
+    const int needed = static_cast<int>(std::ceil(j * 60.0 / kExecuted));
+    EXPECT_EQ(planner.plan().planned_through, needed) << frame;
+    EXPECT_EQ(ramp.known_count(), frame + 1);
   }
 }
 

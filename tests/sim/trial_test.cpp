@@ -8,6 +8,7 @@
 
 #include <gtest/gtest.h>
 
+#include "fingerbench/core/waypoints.hpp"
 #include "fingerbench/io/config.hpp"
 #include "fingerbench/io/thresholds_file.hpp"
 #include "fingerbench/sim/scenario.hpp"
@@ -88,6 +89,52 @@ TEST(TrialTest, AnObjectTheHandDoesNotLiftIsDroppedWithoutATask) {
   EXPECT_EQ(result.metrics.readjustments, (std::array<int, 3>{0, 0, 0}));
   EXPECT_NE(result.params["plan"]["truncation"].get<std::string>().find("not lifted"),
             std::string::npos);
+}
+
+TEST(TrialTest, TheTaskPlansOnlyWhatItReachesAndRunsAsOnTheWholePlan) {
+  TrialRequest lazy_request = short_cylinder(3);
+  lazy_request.record_series = true;
+  TrialRequest whole_request = lazy_request;
+  // The trajectory read to its end before the task starts: the plan as it was made up front.
+  whole_request.task_driver = [](fb::sim::TaskPhase& phase) {
+    fb::core::all_waypoints(phase.trajectory);
+    return fb::sim::run_task_phase_simulated(phase);
+  };
+  const fb::sim::TrialResult lazy = fb::sim::run_trial(lazy_request);
+  const fb::sim::TrialResult whole = fb::sim::run_trial(whole_request);
+
+  nlohmann::json lazy_summary = without_wall_time(fb::sim::summary_json(lazy));
+  nlohmann::json whole_summary = without_wall_time(fb::sim::summary_json(whole));
+  const nlohmann::json lazy_plan = lazy_summary["params"]["plan"];
+  const nlohmann::json whole_plan = whole_summary["params"]["plan"];
+  // Only how far the planner looked differs.
+  for (nlohmann::json* j : {&lazy_summary, &whole_summary}) {
+    for (const char* key : {"planned_through", "trajectory_waypoints", "truncated", "truncation"})
+      (*j)["params"]["plan"].erase(key);
+  }
+  EXPECT_EQ(lazy_summary.dump(), whole_summary.dump());
+  ASSERT_EQ(lazy.series.size(), whole.series.size());
+  for (std::size_t i = 0; i < lazy.series.size(); ++i) {
+    EXPECT_EQ(lazy.series[i].time_s, whole.series[i].time_s) << i;
+    EXPECT_EQ(lazy.series[i].target_counts, whole.series[i].target_counts) << i;
+    EXPECT_EQ(lazy.series[i].max_pressure_kpa, whole.series[i].max_pressure_kpa) << i;
+    EXPECT_EQ(lazy.series[i].object_pose, whole.series[i].object_pose) << i;
+  }
+
+  // The whole plan finds the tin's truncation (F3 past its fingertip); the 1.5 s task reaches a
+  // few planner steps and plans one past the last it executed, so it finds none.
+  EXPECT_TRUE(whole_plan["truncated"].get<bool>());
+  const std::string failing_step =
+      "at step " + std::to_string(whole_plan["planned_through"].get<int>()) + ",";
+  EXPECT_NE(whole_plan["truncation"].get<std::string>().find(failing_step), std::string::npos)
+      << whole_plan["truncation"];
+  const int executed = lazy_plan["waypoints_executed"].get<int>();
+  EXPECT_GT(executed, 0);
+  EXPECT_LE(lazy_plan["planned_through"].get<int>(), executed + 1);
+  EXPECT_LT(lazy_plan["planned_through"].get<int>(), whole_plan["planned_through"].get<int>());
+  EXPECT_FALSE(lazy_plan["truncated"].get<bool>());
+  EXPECT_LT(lazy_plan["trajectory_waypoints"].get<int>(),
+            whole_plan["trajectory_waypoints"].get<int>());
 }
 
 TEST(TrialTest, PresentationsAreRotationsWithThePalmWhereTheirNamesSay) {

@@ -6,7 +6,6 @@
 #include <cstdint>
 #include <filesystem>
 #include <functional>
-#include <span>
 #include <string>
 #include <utility>
 #include <vector>
@@ -17,6 +16,7 @@
 #include "fingerbench/core/policy.hpp"
 #include "fingerbench/core/task_loop.hpp"
 #include "fingerbench/core/types.hpp"
+#include "fingerbench/core/waypoints.hpp"
 
 namespace fingerbench::sim {
 
@@ -68,7 +68,7 @@ struct TrialResult {
   double physics_wall_s = 0.0;  // wall time spent inside Bullet's stepSimulation
   // The framework's share, by part (not in summary.json: wall times differ between runs).
   double tactile_wall_s = 0.0;       // the tactile model and sensor at the tactile rate
-  double planner_wall_s = 0.0;       // default set-up, nominal grasp and the plan
+  double planner_wall_s = 0.0;       // default set-up, nominal grasp, the plan (during the task)
   std::vector<SeriesSample> series;  // filled when requested
   std::vector<core::Event> events;   // every decision event
 };
@@ -76,14 +76,15 @@ struct TrialResult {
 nlohmann::json summary_json(const TrialResult& r);  // the summary.json document
 
 // The task phase (step 4) of a live trial, for a caller that paces it itself
-// (TrialRequest::task_driver): the grasped, lifted scene, the hand, the policy, the planned
-// trajectory and the trial's event sink. after_tick(outcome) does the trial's per-tick
-// bookkeeping and returns false once the object has dropped (physics ground truth).
+// (TrialRequest::task_driver): the grasped, lifted scene, the hand, the policy, the trajectory
+// (planned as it is read: core::all_waypoints plans it whole) and the trial's event sink.
+// after_tick(outcome) does the trial's per-tick bookkeeping and returns false once the object
+// has dropped (physics ground truth).
 struct TaskPhase {
   Scene& scene;
   SimHand& hand;
   core::Policy& policy;
-  std::span<const core::MotorCounts> trajectory;
+  core::Waypoints& trajectory;
   core::EventSink& events;
   core::TaskConfig config;
   std::function<bool(const core::TaskOutcome&)> after_tick;
