@@ -71,8 +71,8 @@ bool open_fingers_clear(const ContactScene& scene, double spread_rad,
 
 }  // namespace
 
-PlanSetup default_setup(const objects::ObjectSpec& object, const kin::HandGeometry& hand,
-                        std::optional<double> spread_rad) {
+PlanSetup default_placement(const objects::ObjectSpec& object, const kin::HandGeometry& hand,
+                            std::optional<double> spread_rad) {
   if (object.outer_surface().empty()) {
     throw std::invalid_argument("planner: object '" + object.name + "' has no shapes");
   }
@@ -102,21 +102,34 @@ PlanSetup default_setup(const objects::ObjectSpec& object, const kin::HandGeomet
     pose.translation().z() += 0.002;
   }
   setup.object_pose = pose;
+  return setup;
+}
 
+ObjectPath default_path(const objects::ObjectSpec& object, const kin::HandGeometry& hand,
+                        const PlanSetup& placement) {
   // Across the hand towards F1/F2 (-y), as in the paper's cylinder task: F1/F2 open, F3 follows
   // and its contact moves towards its fingertip. The length is 3/4 of what the fingers can
   // follow (probed in 1 mm steps up to kProbeLengthM), whole millimetres, in 1 mm steps.
-  setup.path.steps = 0;
-  setup.path.max_step_m = 0.001;
-  setup.path.translation_m = Eigen::Vector3d(0.0, -kProbeLengthM, 0.0);
+  ObjectPath path;
+  path.steps = 0;
+  path.max_step_m = 0.001;
+  path.translation_m = Eigen::Vector3d(0.0, -kProbeLengthM, 0.0);
   PlannerOptions probe_options;
   probe_options.hand = hand;
   probe_options.on_unreachable = UnreachablePolicy::Truncate;
-  const Grasp grasp{nominal_grasp(object, pose, setup.spread_rad, probe_options), pose};
-  const Plan probe = plan_path(object, grasp, setup.path, probe_options);
+  const Eigen::Isometry3d& pose = placement.object_pose;
+  const Grasp grasp{nominal_grasp(object, pose, placement.spread_rad, probe_options), pose};
+  const Plan probe = plan_path(object, grasp, path, probe_options);
   const double reachable_m = static_cast<double>(probe.waypoints.size() - 1) * 0.001;
   const double length_m = std::max(0.001, std::floor(0.75 * reachable_m * 1000.0) / 1000.0);
-  setup.path.translation_m = Eigen::Vector3d(0.0, -length_m, 0.0);
+  path.translation_m = Eigen::Vector3d(0.0, -length_m, 0.0);
+  return path;
+}
+
+PlanSetup default_setup(const objects::ObjectSpec& object, const kin::HandGeometry& hand,
+                        std::optional<double> spread_rad) {
+  PlanSetup setup = default_placement(object, hand, spread_rad);
+  setup.path = default_path(object, hand, setup);
   return setup;
 }
 

@@ -146,9 +146,11 @@ TrialResult run_trial(const TrialRequest& request) {
   hand_config.mount.linear() = presentation_rotation(s.hand.presentation);
   hand_config.mount.translation() = Eigen::Vector3d(0.0, 0.0, 0.25);
   const auto planner_start = std::chrono::steady_clock::now();
-  PlanSetup setup = default_setup(s.object, hand_config.geometry, s.hand.spread_rad);
+  // The default path is probed from the default place (before the scenario's own), and only
+  // when the scenario has no path.
+  PlanSetup setup = default_placement(s.object, hand_config.geometry, s.hand.spread_rad);
+  setup.path = s.path ? *s.path : default_path(s.object, hand_config.geometry, setup);
   if (s.grasp.object_in_palm_m) setup.object_pose.translation() = *s.grasp.object_in_palm_m;
-  if (s.path) setup.path = *s.path;
   PlannerOptions planner_options;
   planner_options.hand = hand_config.geometry;
   planner_options.squeeze_m = s.planner_squeeze_m;

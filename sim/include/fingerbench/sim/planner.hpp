@@ -268,5 +268,13 @@ struct PlanSetup {
 PlanSetup default_setup(const objects::ObjectSpec& object,
                         const core::kinematics::HandGeometry& hand = {},
                         std::optional<double> spread_rad = std::nullopt);
+// default_setup's two halves: the object's place and the spread (path left empty), and the path
+// from that place (probed with the planner: the costly half, which a scenario with a path of its
+// own does not need).
+PlanSetup default_placement(const objects::ObjectSpec& object,
+                            const core::kinematics::HandGeometry& hand = {},
+                            std::optional<double> spread_rad = std::nullopt);
+ObjectPath default_path(const objects::ObjectSpec& object,
+                        const core::kinematics::HandGeometry& hand, const PlanSetup& placement);
 
 }  // namespace fingerbench::sim
