@@ -42,6 +42,8 @@ void Scene::step_until(double t_s) {
 void Scene::sweep_contacts() {
   contacts_ = HandContactForces{};
   const double inv_dt = 1.0 / world_->dt_s();
+  std::array<double, core::kFingerCount> tangential_n{};
+  std::array<double, core::kFingerCount> capacity_n{};
   btDispatcher* dispatcher = world_->bullet().getDispatcher();
   const btCollisionObject* shell = object_->shell();
   const int manifolds = dispatcher->getNumManifolds();
@@ -56,13 +58,21 @@ void Scene::sweep_contacts() {
     if (id.part == HandPart::None || id.part == HandPart::Other) continue;
     const bool with_object = other == shell;
     double normal_n = 0.0;
+    double friction_n = 0.0;
+    double cone_n = 0.0;
     bool touching = false;
     for (int j = 0; j < pm->getNumContacts(); ++j) {
       const btManifoldPoint& pt = pm->getContactPoint(j);
       normal_n += pt.getAppliedImpulse() * inv_dt;
+      friction_n += std::hypot(pt.m_appliedImpulseLateral1, pt.m_appliedImpulseLateral2) * inv_dt;
+      cone_n += pt.m_combinedFriction * pt.getAppliedImpulse() * inv_dt;
       touching = touching || pt.getDistance() <= config_.touch_distance_m;
     }
     const std::size_t k = static_cast<std::size_t>(std::max(id.finger - 1, 0));
+    if (with_object && (id.part == HandPart::Proximal || id.part == HandPart::Distal)) {
+      tangential_n[k] += friction_n;
+      capacity_n[k] += cone_n;
+    }
     if (id.part == HandPart::Proximal) contacts_.proximal_any_n[k] += normal_n;
     if (!with_object) continue;
     switch (id.part) {
@@ -81,6 +91,8 @@ void Scene::sweep_contacts() {
         break;
     }
   }
+  for (std::size_t k = 0; k < core::kFingerCount; ++k)
+    contacts_.cone_use[k] = capacity_n[k] > 0.0 ? tangential_n[k] / capacity_n[k] : 0.0;
 }
 
 std::vector<Eigen::Vector3d> Scene::inner_mass_positions() const {

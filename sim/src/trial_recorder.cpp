@@ -72,6 +72,7 @@ void TrialRecorder::sample() {
   for (std::size_t f = 0; f < core::kFingerCount; ++f) {
     s.proximal_force_n[f] = c.proximal_object_n[f];
     s.distal_force_n[f] = c.distal_object_n[f];
+    s.cone_use[f] = c.cone_use[f];
     s.torque_limit_nm[f] = hand_.torque_limit(static_cast<int>(f) + 1);
   }
   if (scene_.object().inner_mass_count() == 0) {

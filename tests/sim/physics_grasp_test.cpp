@@ -1,6 +1,7 @@
 // Physics of the grasp: squeeze = torque limit, Coulomb hold/slip threshold, TorqueSwitch.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <memory>
@@ -90,6 +91,43 @@ TEST(PhysicsGrasp, LiftHoldsAboveAndSlipsBelowTheCoulombRequirement) {
   EXPECT_NEAR(below.normal_n, n_ref, 0.12 * n_ref);
   EXPECT_LT(above.slip_m, 0.002) << "mu " << 1.15 * mu_critical << " should hold";
   EXPECT_GT(below.slip_m, 0.005) << "mu " << 0.85 * mu_critical << " should slip";
+}
+
+// Coulomb's cone, isotropic: a contact's friction never exceeds mu times its normal force (a
+// pyramid, the solver mode a lost flag falls back to, allows sqrt(2) times that on a diagonal),
+// and an object sliding in the fingers has every touching finger at the bound.
+TEST(PhysicsGrasp, FrictionStaysInsideTheConeAndReachesItWhileSliding) {
+  constexpr double kTorque = 0.15;
+  const double mu_critical = kMass * 9.81 / lift(0.5, kTorque).normal_n;
+  Scene scene(tin_scene(0.85 * mu_critical));
+  close_hand(scene, kTorque, 1.2);
+  scene.hand().move_wrist_by(Eigen::Vector3d(0.0, 0.0, 0.05), 0.05);
+  double most = 0.0;
+  double least_while_sliding = 1.0;
+  bool slid = false;
+  double relative_z =
+      scene.object_pose().translation().z() - scene.hand().palm_pose().translation().z();
+  while (scene.time_s() < 2.8) {
+    scene.step();
+    const double now =
+        scene.object_pose().translation().z() - scene.hand().palm_pose().translation().z();
+    // Sliding: falling in the hand faster than 5 mm/s (0.02 mm in a 240 Hz step).
+    const bool sliding = relative_z - now > 0.005 * scene.dt_s();
+    relative_z = now;
+    double least = 1.0;
+    for (int f = 1; f <= core::kFingerCount; ++f) {
+      const double use = scene.contacts().cone_use[static_cast<std::size_t>(f - 1)];
+      most = std::max(most, use);
+      if (scene.finger_touching(f)) least = std::min(least, use);
+    }
+    if (sliding) {
+      slid = true;
+      least_while_sliding = std::min(least_while_sliding, least);
+    }
+  }
+  ASSERT_TRUE(slid) << "mu " << 0.85 * mu_critical << " should slip";
+  EXPECT_LE(most, 1.0 + 1e-6);
+  EXPECT_GT(least_while_sliding, 0.95);
 }
 
 TEST(PhysicsGrasp, TorqueSwitchLetsTheDistalWrapAfterBreakaway) {

@@ -55,6 +55,11 @@ struct HandContactForces {
   double palm_object_n = 0.0;
   std::array<double, core::kFingerCount> proximal_any_n{};  // vs anything (object, table)
   std::array<bool, core::kFingerCount> finger_touching{};   // a contact point within touch distance
+  // How much of its friction cone each finger's contact with the object uses: the tangential
+  // force over mu times the normal force, summed over the finger's contact points (0 without
+  // load, 1 when every point slides). Coulomb's law in a grasp assumes the whole cone carries
+  // the load; a grasp whose normals do not balance in its plane uses some of it already.
+  std::array<double, core::kFingerCount> cone_use{};
 };
 
 class HandBody {

@@ -47,6 +47,7 @@ struct SeriesSample {
   // link on the object, and each finger's torque limit (what readjustments raise).
   core::FingerValues proximal_force_n{};
   core::FingerValues distal_force_n{};
+  core::FingerValues cone_use{};  // HandContactForces::cone_use
   core::FingerValues torque_limit_nm{};
   // The first inner mass's centre in the object frame (m): where the paper's lead ball is.
   // NaN for objects without one.
