@@ -21,15 +21,7 @@ namespace {
 
 using testing::RecordingSink;
 using testing::ScriptedHand;
-
-std::vector<MotorCounts> trajectory(std::size_t n) {
-  std::vector<MotorCounts> out;
-  for (std::size_t i = 0; i < n; ++i) {
-    const auto c = static_cast<std::int32_t>(1000 * (i + 1));
-    out.push_back({c, c + 1, c + 2, 500});
-  }
-  return out;
-}
+using testing::trajectory;
 
 // Produces the waypoints of `all` one at a time as they are asked for, as a planner would, and
 // ends early at `truncate_at` (a planner that finds a step infeasible).

@@ -5,6 +5,7 @@
 // it can also serve the allocation test.
 #include <array>
 #include <cstddef>
+#include <cstdint>
 #include <utility>
 #include <vector>
 
@@ -121,4 +122,14 @@ inline fingerbench::core::Thresholds band_thresholds() {
   t.contact_floor_kpa = 1.0;
   return t;
 }
+// n distinct waypoints (F1 1000, 2000, ... counts; F2/F3 one and two more; spread 500).
+inline std::vector<MotorCounts> trajectory(std::size_t n) {
+  std::vector<MotorCounts> out;
+  for (std::size_t i = 0; i < n; ++i) {
+    const auto c = static_cast<std::int32_t>(1000 * (i + 1));
+    out.push_back({c, c + 1, c + 2, 500});
+  }
+  return out;
+}
+
 }  // namespace fingerbench::core::testing

@@ -15,19 +15,11 @@ namespace {
 using testing::ManualClock;
 using testing::RecordingSink;
 using testing::ScriptedHand;
+using testing::trajectory;
 
 constexpr double kPeriod = 1.0 / 30.0;
 
 Thresholds band() { return fingerbench::core::testing::band_thresholds(); }
-
-std::vector<MotorCounts> trajectory(std::size_t n) {
-  std::vector<MotorCounts> out;
-  for (std::size_t i = 0; i < n; ++i) {
-    const auto c = static_cast<std::int32_t>(1000 * (i + 1));
-    out.push_back({c, c + 1, c + 2, 500});
-  }
-  return out;
-}
 
 // Ticks the loop on its own schedule until it ends (or max_ticks, to keep a broken loop finite).
 void run(TaskLoop& loop, int max_ticks = 1000) {
