@@ -377,9 +377,10 @@ nlohmann::json summary_json(const TrialResult& r) {
   j["stop_finger"] = r.stop_finger == 0 ? nlohmann::json(nullptr) : nlohmann::json(r.stop_finger);
   const TrialMetrics& m = r.metrics;
   j["metrics"] = {
-      {"goal_error_mm", m.goal_error_mm},       {"slip_mm", m.slip_mm},
-      {"contact_breaks", m.contact_breaks},     {"readjustments", m.readjustments},
-      {"min_pressure_kpa", m.min_pressure_kpa}, {"max_pressure_kpa", m.max_pressure_kpa}};
+      {"goal_error_mm", m.goal_error_mm},        {"slip_mm", m.slip_mm},
+      {"contact_breaks", m.contact_breaks},      {"readjustments", m.readjustments},
+      {"min_pressure_kpa", m.min_pressure_kpa},  {"max_pressure_kpa", m.max_pressure_kpa},
+      {"cone_use_at_start", m.cone_use_at_start}};
   j["events"] = r.events.size();
   j["sim_time_s"] = r.sim_time_s;
   j["wall_time_s"] = r.wall_time_s;  // the only field that differs between identical runs

@@ -34,6 +34,7 @@ void TrialRecorder::begin_task() {
   counting_ = true;
   for (int f = 1; f <= core::kFingerCount; ++f)
     touching_[static_cast<std::size_t>(f - 1)] = scene_.finger_touching(f);
+  cone_use_at_start_ = scene_.contacts().cone_use;
 }
 
 void TrialRecorder::after_tick(const core::TaskOutcome& so_far) {
@@ -91,6 +92,7 @@ void TrialRecorder::fill_metrics(TrialMetrics& m) const {
     m.min_pressure_kpa[f] = std::isfinite(min_kpa_[f]) ? min_kpa_[f] : 0.0;
     m.max_pressure_kpa[f] = max_kpa_[f];
   }
+  m.cone_use_at_start = cone_use_at_start_;
 }
 
 }  // namespace fingerbench::sim

@@ -70,12 +70,22 @@ TEST(TrialTest, SummaryHasEveryRequiredField) {
                           "stop_finger", "metrics", "sim_time_s", "wall_time_s"})
     EXPECT_TRUE(j.contains(key)) << key;
   for (const char* key : {"goal_error_mm", "slip_mm", "contact_breaks", "readjustments",
-                          "min_pressure_kpa", "max_pressure_kpa"})
+                          "min_pressure_kpa", "max_pressure_kpa", "cone_use_at_start"})
     EXPECT_TRUE(j["metrics"].contains(key)) << key;
   EXPECT_EQ(j["metrics"]["readjustments"].size(), 3u);
   for (const char* key : {"physics", "versions", "thresholds", "tactile", "planner", "plan"})
     EXPECT_TRUE(j["params"].contains(key)) << key;
   EXPECT_EQ(j["object"], "tin");
+}
+
+// The lifted tin's weight hangs on friction, so as the task starts every finger spends part of
+// its friction cone (and none more than all of it: Coulomb's bound).
+TEST(TrialTest, TheTasksStartRecordsTheFrictionTheGraspSpends) {
+  const fb::sim::TrialResult r = fb::sim::run_trial(short_cylinder(0));
+  for (std::size_t f = 0; f < 3; ++f) {
+    EXPECT_GT(r.metrics.cone_use_at_start[f], 0.05) << "F" << f + 1;
+    EXPECT_LE(r.metrics.cone_use_at_start[f], 1.0 + 1e-6) << "F" << f + 1;
+  }
 }
 
 TEST(TrialTest, AnObjectTheHandDoesNotLiftIsDroppedWithoutATask) {

@@ -147,6 +147,7 @@ CheckResult check_perfect_planner(const CheckContext& ctx) {
                     "planned steps executed",
                     "slip (mm)",
                     "min pressure F1/F2/F3 (kPa)",
+                    "friction-cone use at the task's start F1/F2/F3",
                     "planned sliding (max mm/step)"};
   for (std::size_t i = 0; i < cases.size(); ++i) {
     const sim::TrialResult& t = trials[i];
@@ -169,7 +170,8 @@ CheckResult check_perfect_planner(const CheckContext& ctx) {
                           {"slip_mm", t.metrics.slip_mm},
                           {"goal_error_mm", t.metrics.goal_error_mm},
                           {"plan", t.params["plan"]},
-                          {"min_pressure_kpa", t.metrics.min_pressure_kpa}});
+                          {"min_pressure_kpa", t.metrics.min_pressure_kpa},
+                          {"cone_use_at_start", t.metrics.cone_use_at_start}});
   }
   nlohmann::json plan_rows = nlohmann::json::array();
   double worst_slide = 0.0;
@@ -196,6 +198,22 @@ CheckResult check_perfect_planner(const CheckContext& ctx) {
                          {"truncated", p.truncated},
                          {"truncation", p.truncation},
                          {"error", p.error}});
+  }
+  // One row per trial; the plan's sliding is its object's (the same plan at both frictions).
+  const auto three = [](const core::FingerValues& v, int digits) {
+    return fmt(v[0], digits) + " / " + fmt(v[1], digits) + " / " + fmt(v[2], digits);
+  };
+  for (std::size_t i = 0; i < cases.size(); ++i) {
+    const sim::TrialResult& t = trials[i];
+    const nlohmann::json& plan = t.params["plan"];
+    const PlanSliding& p = sliding[cases[i].object];
+    r.table_rows.push_back({objects[cases[i].object] + " mu " + fmt(cases[i].mu, 1),
+                            sim::to_string(t.outcome),
+                            std::to_string(plan["waypoints_executed"].get<int>()) + " of " +
+                                std::to_string(plan["planned_steps"].get<int>()),
+                            fmt(t.metrics.slip_mm, 1), three(t.metrics.min_pressure_kpa, 1),
+                            three(t.metrics.cone_use_at_start, 2),
+                            p.error.empty() ? fmt(p.max_slide_mm, 3) : "error: " + p.error});
   }
   for (FigureSeries& s : slip_series) r.figure.series.push_back(s);
   r.figure.series.push_back(slide);

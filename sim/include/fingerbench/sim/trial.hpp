@@ -34,6 +34,9 @@ struct TrialMetrics {
   std::array<int, core::kFingerCount> readjustments{};
   core::FingerValues min_pressure_kpa{};
   core::FingerValues max_pressure_kpa{};
+  // Each finger's friction-cone use on the object as the task starts (HandContactForces::
+  // cone_use): how much of its friction the grasp already spends before the path moves.
+  core::FingerValues cone_use_at_start{};
 };
 
 // One row of the 30 Hz series.

@@ -48,6 +48,7 @@ class TrialRecorder final : public core::EventSink {
   std::array<bool, core::kFingerCount> touching_{};
   std::array<int, core::kFingerCount> breaks_{};
   core::FingerValues min_kpa_{};
+  core::FingerValues cone_use_at_start_{};
   core::FingerValues max_kpa_{};
 };
 
