@@ -150,21 +150,16 @@ HoldProbe hold_probe(const std::string& scenario, const Overrides& own, const Ch
 }
 
 Overrides default_presentation(const std::string& object) {
-  Overrides o{{"object", object}, {"hand.spread_deg", "0"}};
-  if (object == "plastic-ball" || object == "tennis-ball") {
-    o.insert(o.end(), {{"hand.presentation", "side"},
-                       {"table.half_extent_m", "0.01"},
-                       {"table.thickness_m", "0.2"}});
-  } else if (object == "box-lead-ball") {
-    // A 20 mm pedestal: closing from above, the fingertips pass under the box within 20 mm of
-    // its axis, and a 40 mm pedestal stopped them at ~106,500 counts before any touched the box
-    // (the box was caught only during the lift, by F1 and F3, 15 mm down).
-    o.insert(o.end(), {{"hand.presentation", "top"},
-                       {"table.half_extent_m", "0.01"},
-                       {"table.thickness_m", "0.2"}});
-  } else {
-    o.insert(o.end(), {{"hand.presentation", "side"}});
-  }
+  const bool ball = object == "plastic-ball" || object == "tennis-ball";
+  const bool box = object == "box-lead-ball";
+  Overrides o{
+      {"object", object}, {"hand.spread_deg", "0"}, {"hand.presentation", box ? "top" : "side"}};
+  // Balls and the box stand on a 20 mm pedestal (a stand for a ball, which does not stand on a
+  // flat table). For the box, closing from above, the fingertips pass under it within 20 mm of
+  // its axis: a 40 mm pedestal stopped them at ~106,500 counts before any touched the box (the
+  // box was caught only during the lift, by F1 and F3, 15 mm down).
+  if (ball || box)
+    o.insert(o.end(), {{"table.half_extent_m", "0.01"}, {"table.thickness_m", "0.2"}});
   return o;
 }
 
