@@ -4,6 +4,9 @@
 #include <unistd.h>
 
 #include <atomic>
+#include <cerrno>
+#include <cstring>
+#include <filesystem>
 #include <iomanip>
 #include <iostream>
 #include <string>
@@ -57,6 +60,24 @@ void validate_with_scenario_loader(const sim::TrialRequest& request) {
   throw std::invalid_argument("unknown policy '" + scenario.policy + "' (known: " + known + ")");
 }
 
+// A folder a command will write into: it exists as a writable folder, or can be created in the
+// nearest existing ancestor, which must be a writable folder. Checked before any work is done.
+void check_writable_folder(const std::filesystem::path& dir, const std::string& option) {
+  std::error_code ec;
+  if (std::filesystem::exists(dir, ec) && !std::filesystem::is_directory(dir, ec))
+    throw std::runtime_error(option + " " + dir.string() + ": exists and is not a folder");
+  std::filesystem::path existing = std::filesystem::absolute(dir);
+  while (!std::filesystem::exists(existing, ec) && existing.has_parent_path() &&
+         existing != existing.parent_path())
+    existing = existing.parent_path();
+  if (!std::filesystem::is_directory(existing, ec))
+    throw std::runtime_error(option + " " + dir.string() + ": " + existing.string() +
+                             " is not a folder");
+  if (access(existing.c_str(), W_OK | X_OK) != 0)
+    throw std::runtime_error(option + " " + dir.string() + ": cannot write in " +
+                             existing.string() + " (" + std::strerror(errno) + ")");
+}
+
 bench::Shard shard_argument(const Args& args) {
   try {
     return bench::parse_shard(args.get("--shard"));
@@ -95,11 +116,15 @@ int run_sweep(int argc, char** argv) {
   p.flag("--no-stop-quality",
          "do not evaluate stops by their counterfactual continuation (overrides the sweep file)");
   p.flag("--dry-run", "print the expanded trials and exit; nothing is written");
-  p.flag("--fake-trials", "replace the simulator by a fast deterministic fake (pipeline tests)");
+  p.flag("--fake-trials",
+         "replace the simulator by a fast deterministic fake (pipeline tests); recorded in DB, "
+         "which then never mixes with real trials");
   p.epilog(
       "Everything is validated before DB is created. Progress goes to stderr. Ctrl-C (or\n"
       "SIGTERM) lets the running trials finish and exits 130; kill -9 loses no committed trial.\n"
-      "Either way, run again with --resume. A trial that throws (e.g. the planner cannot grasp)\n"
+      "Either way, run again with --resume. One writer per DB: a second sweep, --resume or\n"
+      "merge into it while one runs is refused at once, naming its PID and host. A trial that "
+      "throws (e.g. the planner cannot grasp)\n"
       "is stored with outcome 'error' and its message, and --resume retries it.\n"
       "Every stop is evaluated by a counterfactual continuation with stops disabled (one more\n"
       "trial per stop; sweep-file key stop_quality) and the verdict stored with the trial.\n"
@@ -119,6 +144,7 @@ int run_sweep(int argc, char** argv) {
   job.run.shard = shard_argument(args);
   job.run.stop_on_error = args.flag("--stop-on-error");
   job.stop_quality = !args.flag("--no-stop-quality");
+  job.fake_trials = fake;
   job.run.stop_evaluator = fake ? bench::StopEvaluator{bench::fake_stop_quality}
                                 : bench::StopEvaluator{sim::evaluate_stop};
   if (args.flag("--dry-run")) {
@@ -131,6 +157,8 @@ int run_sweep(int argc, char** argv) {
     // The name is only known from the file; parse it (validation happens in execute_sweep).
     job.out = "results/" + bench::load_sweep(job.sweep_file, job.sets, {}).spec.name + ".sqlite";
   }
+  const auto report_dir = args.find("--report");
+  if (report_dir && !report_dir->empty()) check_writable_folder(*report_dir, "--report");
   job.run.progress = &std::cerr;
   job.run.live_progress = isatty(STDERR_FILENO) != 0;
   job.run.cancel = &g_stop_requested;
@@ -158,7 +186,7 @@ int run_sweep(int argc, char** argv) {
     std::cerr << "sweep: interrupted; continue with --resume\n";
     return 130;
   }
-  if (const auto dir = args.find("--report"); dir && !dir->empty()) {
+  if (const auto& dir = report_dir; dir && !dir->empty()) {
     bench::ReportOptions options;
     bench::write_report(job.out, *dir, options);
     if (!options.plot_warning.empty())

@@ -4,6 +4,8 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
+#include <cstring>
 #include <set>
 
 #include "fingerbench/core/events.hpp"
@@ -11,8 +13,8 @@
 namespace fingerbench::bench {
 namespace {
 
-// Schema version 2; documented in results/README.md. Keep both in step. Columns added after
-// version 1 are at the end of their tables (kUpgradeTo2 adds them there), so a fresh and an
+// Schema version 3; documented in results/README.md. Keep both in step. Columns added after
+// version 1 are at the end of their tables (the upgrades add them there), so a fresh and an
 // upgraded database have the same column order.
 constexpr const char* kSchema = R"sql(
 CREATE TABLE meta (
@@ -38,7 +40,8 @@ CREATE TABLE experiments (
   fingerbench_version TEXT NOT NULL,
   started_at TEXT NOT NULL,
   finished_at TEXT,
-  status TEXT NOT NULL
+  status TEXT NOT NULL,
+  fake_trials INTEGER
 );
 CREATE TABLE trials (
   trial_index INTEGER PRIMARY KEY,
@@ -120,20 +123,58 @@ ALTER TABLE trial_params ADD COLUMN position INTEGER;
 UPDATE meta SET value = '2' WHERE key = 'schema_version';
 )sql";
 
+// Version 2 -> 3: which kind of trials a run stored. Older runs read NULL (unknown); the
+// database's meta 'trials' is absent, which reads "real".
+constexpr const char* kUpgradeTo3 = R"sql(
+ALTER TABLE experiments ADD COLUMN fake_trials INTEGER;
+UPDATE meta SET value = '3' WHERE key = 'schema_version';
+)sql";
+
 void configure_connection(Database& db) {
   // WAL + NORMAL: a commit is durable against a crash of the process (kill -9), and writers do
   // not block readers such as a report run during a sweep.
   db.exec("PRAGMA journal_mode=WAL; PRAGMA synchronous=NORMAL; PRAGMA foreign_keys=ON;");
 }
 
-std::string meta_value(const Database& db, const std::string& key) {
+std::optional<std::string> find_meta(const Database& db, const std::string& key) {
+  const bool has_meta = [&] {
+    Statement t(db, "SELECT count(*) FROM sqlite_master WHERE type = 'table' AND name = 'meta'");
+    t.step();
+    return t.int64(0) > 0;
+  }();
+  if (!has_meta) throw SqliteError(db.path().string() + ": not a fingerbench results database");
   Statement q(db, "SELECT value FROM meta WHERE key = ?");
   q.bind(1, std::string_view(key));
-  if (!q.step()) {
+  if (!q.step()) return std::nullopt;
+  return q.text(0);
+}
+
+std::string meta_value(const Database& db, const std::string& key) {
+  auto value = find_meta(db, key);
+  if (!value) {
     throw SqliteError(db.path().string() + ": not a fingerbench results database (no meta '" + key +
                       "')");
   }
-  return q.text(0);
+  return *value;
+}
+
+// A database path must name a file: a folder there would make SQLite's message misleading.
+void check_not_a_folder(const std::filesystem::path& path) {
+  if (std::filesystem::is_directory(path)) {
+    throw SqliteError(path.string() + ": is a folder; a results database is a file (e.g. " +
+                      (path / "NAME.sqlite").string() + ")");
+  }
+}
+
+PlanIdentity read_identity(const Database& db) {
+  PlanIdentity id;
+  id.name = meta_value(db, "name");
+  id.plan_hash = meta_value(db, "plan_hash");
+  id.plan_trials = std::stoll(meta_value(db, "plan_trials"));
+  id.fake_trials = find_meta(db, "trials").value_or("real") == "fake";
+  Statement q(db, "SELECT key FROM swept_keys ORDER BY position");
+  while (q.step()) id.swept_keys.push_back(q.text(0));
+  return id;
 }
 
 // The columns from stop_finger to physics_wall_s: NULL for a trial that threw.
@@ -264,9 +305,20 @@ void insert_trial(std::int64_t experiment_id, const TrialRecord& t,
 
 }  // namespace
 
-PlanIdentity identity_of(const SweepPlan& plan) {
-  return {plan.name, plan.plan_hash, static_cast<std::int64_t>(plan.trials.size()),
-          plan.swept_keys};
+PlanIdentity identity_of(const SweepPlan& plan, bool fake_trials) {
+  return {plan.name, plan.plan_hash, static_cast<std::int64_t>(plan.trials.size()), plan.swept_keys,
+          fake_trials};
+}
+
+const char* trial_kind(bool fake_trials) { return fake_trials ? "fake" : "real"; }
+
+int schema_version(const Database& db) {
+  const auto text = meta_value(db, "schema_version");
+  try {
+    return std::stoi(text);
+  } catch (const std::logic_error&) {
+    throw SqliteError(db.path().string() + ": schema version '" + text + "' is not a number");
+  }
 }
 
 void create_schema(Database& db) {
@@ -276,25 +328,30 @@ void create_schema(Database& db) {
 }
 
 void upgrade_schema(Database& db) {
-  const auto version = meta_value(db, "schema_version");
-  if (version == std::to_string(kSchemaVersion)) return;
-  if (version != "1") {
-    throw SqliteError(db.path().string() + ": schema version " + version +
-                      ", this fingerbench reads versions 1 and " + std::to_string(kSchemaVersion));
+  const int version = schema_version(db);
+  if (version == kSchemaVersion) return;
+  if (version < 1 || version > kSchemaVersion) {
+    throw SqliteError(db.path().string() + ": schema version " + std::to_string(version) +
+                      ", this fingerbench reads versions 1 to " + std::to_string(kSchemaVersion));
   }
   Transaction tx(db);
-  db.exec(kUpgradeTo2);
+  if (version < 2) db.exec(kUpgradeTo2);
+  db.exec(kUpgradeTo3);
   tx.commit();
 }
 
-ResultsStore::ResultsStore(Database db) : db_(std::move(db)) {}
+ResultsStore::ResultsStore(Database db, WriterLock lock)
+    : lock_(std::move(lock)), db_(std::move(db)) {}
 
 ResultsStore ResultsStore::create(const std::filesystem::path& path, const PlanIdentity& identity) {
+  check_not_a_folder(path);
+  WriterLock lock = WriterLock::acquire(path, "sweep");
+  // Under the lock no other fingerbench creates `path`; link() below refuses anything else.
   if (std::filesystem::exists(path)) {
     throw SqliteError(path.string() +
                       ": already exists (use --resume to continue it, or remove it)");
   }
-  if (path.has_parent_path()) std::filesystem::create_directories(path.parent_path());
+  remove_stale_temporaries(path);
   const auto temp = path.string() + ".tmp-" + std::to_string(getpid());
   try {
     {
@@ -307,6 +364,7 @@ ResultsStore ResultsStore::create(const std::filesystem::path& path, const PlanI
           {"name", identity.name},
           {"plan_hash", identity.plan_hash},
           {"plan_trials", std::to_string(identity.plan_trials)},
+          {"trials", trial_kind(identity.fake_trials)},
       };
       for (const auto& [k, v] : rows) {
         meta.bind(1, std::string_view(k)).bind(2, std::string_view(v));
@@ -319,33 +377,57 @@ ResultsStore ResultsStore::create(const std::filesystem::path& path, const PlanI
         key.run();
       }
       tx.commit();
-    }  // closed (rollback journal, no WAL files) before the rename
-    std::filesystem::rename(temp, path);
+    }  // closed (rollback journal, no WAL files) before the link
+    // link() fails if `path` exists: unlike rename(), it never replaces a file.
+    if (::link(temp.c_str(), path.c_str()) != 0) {
+      const int error = errno;
+      throw SqliteError(path.string() + ": cannot create (" + std::strerror(error) + ")");
+    }
+    std::filesystem::remove(temp);
   } catch (...) {
     std::error_code ignored;
     std::filesystem::remove(temp, ignored);
     throw;
   }
-  return open(path, &identity);
+  Database db(path, Database::Mode::ReadWrite);
+  configure_connection(db);
+  return ResultsStore(std::move(db), std::move(lock));
 }
 
-ResultsStore ResultsStore::open(const std::filesystem::path& path, const PlanIdentity* expected) {
+ResultsStore ResultsStore::resume(const std::filesystem::path& path, const PlanIdentity& expected) {
+  check_not_a_folder(path);
+  WriterLock lock = WriterLock::acquire(path, "sweep --resume");
   if (!std::filesystem::exists(path)) throw SqliteError(path.string() + ": no such database");
+  remove_stale_temporaries(path);
   Database db(path, Database::Mode::ReadWrite);
+  // The identity reads alike in every schema version: check it before upgrading anything.
+  const auto found = read_identity(db);
+  if (found.plan_hash != expected.plan_hash) {
+    throw SqliteError(
+        path.string() + ": holds sweep '" + found.name + "' (plan " + found.plan_hash + ", " +
+        std::to_string(found.plan_trials) + " trials), not this sweep '" + expected.name +
+        "' (plan " + expected.plan_hash + ", " + std::to_string(expected.plan_trials) + " trials)");
+  }
+  if (found.fake_trials != expected.fake_trials) {
+    throw SqliteError(path.string() + ": holds " + trial_kind(found.fake_trials) +
+                      " trials, and this run would add " + trial_kind(expected.fake_trials) +
+                      " ones (--fake-trials); a database holds one kind: use another --out");
+  }
   upgrade_schema(db);
   configure_connection(db);
-  ResultsStore store(std::move(db));
-  if (expected != nullptr) {
-    const auto found = store.identity();
-    if (found.plan_hash != expected->plan_hash) {
-      throw SqliteError(path.string() + ": holds sweep '" + found.name + "' (plan " +
-                        found.plan_hash + ", " + std::to_string(found.plan_trials) +
-                        " trials), not this sweep '" + expected->name + "' (plan " +
-                        expected->plan_hash + ", " + std::to_string(expected->plan_trials) +
-                        " trials)");
-    }
+  return ResultsStore(std::move(db), std::move(lock));
+}
+
+ResultsStore ResultsStore::open(const std::filesystem::path& path) {
+  check_not_a_folder(path);
+  if (!std::filesystem::exists(path)) throw SqliteError(path.string() + ": no such database");
+  Database db(path, Database::Mode::ReadWrite);
+  if (schema_version(db) != kSchemaVersion) {
+    const WriterLock upgrading = WriterLock::acquire(path, "schema upgrade");
+    upgrade_schema(db);
   }
-  return store;
+  configure_connection(db);
+  return ResultsStore(std::move(db), WriterLock{});
 }
 
 std::vector<std::string> ResultsStore::provenance_differences(const Provenance& now) const {
@@ -372,22 +454,16 @@ std::vector<std::string> ResultsStore::provenance_differences(const Provenance& 
   return lines;
 }
 
-PlanIdentity ResultsStore::identity() const {
-  PlanIdentity id;
-  id.name = meta_value(db_, "name");
-  id.plan_hash = meta_value(db_, "plan_hash");
-  id.plan_trials = std::stoll(meta_value(db_, "plan_trials"));
-  Statement q(db_, "SELECT key FROM swept_keys ORDER BY position");
-  while (q.step()) id.swept_keys.push_back(q.text(0));
-  return id;
-}
+PlanIdentity ResultsStore::identity() const { return read_identity(db_); }
 
 std::int64_t ResultsStore::begin_experiment(const ExperimentRecord& r) {
   Transaction tx(db_);
-  Statement q(db_,
-              "INSERT INTO experiments(sweep_file, sweep_text, shard_index, shard_count, jobs, "
-              "git_revision, host, cpu_model, compiler, bullet_version, fingerbench_version, "
-              "started_at, status) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, 'running')");
+  Statement q(
+      db_,
+      "INSERT INTO experiments(sweep_file, sweep_text, shard_index, shard_count, jobs, "
+      "git_revision, host, cpu_model, compiler, bullet_version, fingerbench_version, "
+      "started_at, status, fake_trials) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, 'running', "
+      "?)");
   const auto& p = r.provenance;
   q.bind(1, std::string_view(r.sweep_file)).bind(2, std::string_view(r.sweep_text));
   q.bind(3, std::int64_t{r.shard.index}).bind(4, std::int64_t{r.shard.count});
@@ -396,6 +472,7 @@ std::int64_t ResultsStore::begin_experiment(const ExperimentRecord& r) {
   q.bind(8, std::string_view(p.cpu_model)).bind(9, std::string_view(p.compiler));
   q.bind(10, std::string_view(p.bullet_version)).bind(11, std::string_view(p.fingerbench_version));
   q.bind(12, std::string_view(utc_timestamp()));
+  q.bind(13, std::int64_t{r.fake_trials ? 1 : 0});
   q.run();
   const auto id = db_.last_insert_rowid();
   tx.commit();

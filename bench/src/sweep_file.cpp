@@ -41,6 +41,14 @@ bool valid_key(std::string_view key) {
   });
 }
 
+// The default database is results/NAME.sqlite: a name must not lead out of results/.
+bool valid_sweep_name(std::string_view name) {
+  if (name.empty() || name.front() == '.') return false;
+  return std::all_of(name.begin(), name.end(), [](char c) {
+    return std::isalnum(static_cast<unsigned char>(c)) != 0 || c == '_' || c == '-' || c == '.';
+  });
+}
+
 void check_key(const std::string& key, const io::ConfigValue& where) {
   if (!valid_key(key)) {
     where.fail("'" + key + "' is not a --set key (letters, digits, '_', '-', '.'-separated)");
@@ -197,6 +205,11 @@ SweepSpec parse_sweep(std::string_view text, const std::string& source_name,
   const auto name = root.get("name");
   spec.name = name.as_string();
   if (spec.name.empty()) name.fail("the sweep needs a non-empty name");
+  if (!valid_sweep_name(spec.name)) {
+    name.fail("'" + spec.name +
+              "' is not a plain file name (letters, digits, '_', '-', '.', not starting with "
+              "'.'): it names the database results/NAME.sqlite");
+  }
   const auto scenario = root.get("scenario");
   spec.scenario = scenario.as_string();
   if (spec.scenario.empty()) scenario.fail("the scenario must not be empty");

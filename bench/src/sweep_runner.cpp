@@ -223,10 +223,10 @@ SweepJobResult execute_sweep(const SweepJob& job, const TrialFunction& trial,
   // Everything is validated before the database is touched.
   if (job.run.jobs < 1) throw std::invalid_argument("--jobs must be >= 1");
   const auto loaded = load_sweep(job.sweep_file, job.sets, validate);
-  const auto identity = identity_of(loaded.plan);
+  const auto identity = identity_of(loaded.plan, job.fake_trials);
   const bool resuming = job.resume && std::filesystem::exists(job.out);
   auto store =
-      resuming ? ResultsStore::open(job.out, &identity) : ResultsStore::create(job.out, identity);
+      resuming ? ResultsStore::resume(job.out, identity) : ResultsStore::create(job.out, identity);
   if (resuming) {
     store.close_abandoned_experiments();
     store.delete_error_trials();
@@ -237,6 +237,7 @@ SweepJobResult execute_sweep(const SweepJob& job, const TrialFunction& trial,
   record.sweep_text = loaded.text;
   record.shard = job.run.shard;
   record.jobs = job.run.jobs;
+  record.fake_trials = job.fake_trials;
   record.provenance = collect_provenance();
   SweepJobResult result;
   if (resuming) result.provenance_differences = store.provenance_differences(record.provenance);

@@ -15,14 +15,17 @@
 #include "fingerbench/bench/provenance.hpp"
 #include "fingerbench/bench/sqlite.hpp"
 #include "fingerbench/bench/sweep_plan.hpp"
+#include "fingerbench/bench/writer_lock.hpp"
 #include "fingerbench/sim/stop_quality.hpp"
 #include "fingerbench/sim/trial.hpp"
 
 namespace fingerbench::bench {
 
-// 2: stop quality columns in trials, override order (position) in trial_params. Opening a
-// version-1 database upgrades it in place (ALTER TABLE ADD COLUMN; old rows read NULL there).
-inline constexpr int kSchemaVersion = 2;
+// 2: stop quality columns in trials, override order (position) in trial_params.
+// 3: experiments.fake_trials and meta 'trials' ("real" or "fake").
+// Opening an older database upgrades it in place (ALTER TABLE ADD COLUMN; old rows read NULL
+// there; a database without meta 'trials' holds real trials).
+inline constexpr int kSchemaVersion = 3;
 
 // What identifies the sweep a database belongs to; shards and resumed runs of one sweep share it.
 struct PlanIdentity {
@@ -30,14 +33,19 @@ struct PlanIdentity {
   std::string plan_hash;
   std::int64_t plan_trials = 0;
   std::vector<std::string> swept_keys;
+  // Trials of the fake stand-in (`--fake-trials`) are not results: a database holds one kind.
+  bool fake_trials = false;
 };
-PlanIdentity identity_of(const SweepPlan& plan);
+PlanIdentity identity_of(const SweepPlan& plan, bool fake_trials = false);
+// "real" or "fake", as stored in meta 'trials'.
+const char* trial_kind(bool fake_trials);
 
 struct ExperimentRecord {
   std::string sweep_file;  // as given on the command line
   std::string sweep_text;  // the file's full text
   Shard shard;
   int jobs = 1;
+  bool fake_trials = false;
   Provenance provenance;
 };
 
@@ -56,15 +64,23 @@ struct TrialRecord {
   std::optional<StopRecord> stop;  // set for stops when stop quality is on
 };
 
+// A writer (create, resume) holds the database's WriterLock for its life: a second writer is
+// refused at once (DatabaseBusy, naming the holder's PID and host) before anything is touched.
 class ResultsStore {
  public:
-  // Creates a new database for a plan. The schema and identity are written to a temporary file
-  // that is renamed into place, so a failure leaves no file. Throws if `path` exists.
+  // Creates a new database for a plan, as its writer. Under the lock, the schema and identity
+  // are written to a temporary file linked into place only if `path` is still absent, so a
+  // failure leaves no file and two creators never both succeed. Throws if `path` exists (or is
+  // a folder); removes what a killed writer of `path` left (remove_stale_temporaries).
   static ResultsStore create(const std::filesystem::path& path, const PlanIdentity& identity);
-  // Opens an existing results database to append to; throws if it is not one, or if `expected`
-  // is given and the database belongs to another plan.
-  static ResultsStore open(const std::filesystem::path& path,
-                           const PlanIdentity* expected = nullptr);
+  // Opens an existing database to append to, as its writer. Refuses (SqliteError) a database of
+  // another plan or of the other trial kind before changing anything, an older schema included;
+  // then upgrades the schema.
+  static ResultsStore resume(const std::filesystem::path& path, const PlanIdentity& expected);
+  // Opens an existing results database to read (export, report, merge inputs); takes no lock,
+  // so it works while a sweep writes. An older schema is upgraded in place, under the lock
+  // (DatabaseBusy if a writer holds it). Throws if it is not a results database.
+  static ResultsStore open(const std::filesystem::path& path);
 
   PlanIdentity identity() const;
   std::int64_t begin_experiment(const ExperimentRecord& record);
@@ -90,7 +106,8 @@ class ResultsStore {
   Database& database() { return db_; }
 
  private:
-  explicit ResultsStore(Database db);
+  ResultsStore(Database db, WriterLock lock);
+  WriterLock lock_;  // declared first: released after the connection closes
   Database db_;
 };
 
@@ -99,5 +116,7 @@ void create_schema(Database& db);
 // Upgrades a database of an older schema version to kSchemaVersion (nothing when current).
 // Throws on a version it does not know.
 void upgrade_schema(Database& db);
+// The schema version in meta; throws if `db` is not a results database.
+int schema_version(const Database& db);
 
 }  // namespace fingerbench::bench

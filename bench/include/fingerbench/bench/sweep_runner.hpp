@@ -76,6 +76,9 @@ struct SweepJob {
   // false (`--no-stop-quality`) turns stop quality off whatever the sweep file says; otherwise
   // the file's `stop_quality` decides (and its options replace run.stop_options).
   bool stop_quality = true;
+  // The trials are fake_trial()'s (`--fake-trials`): recorded in the database's identity and
+  // experiments row; resuming a database of the other kind is refused.
+  bool fake_trials = false;
   RunOptions run;
 };
 
@@ -89,8 +92,9 @@ struct SweepJobResult {
 };
 
 // Loads and validates the sweep (nothing is written if that fails), creates or resumes the
-// database, records an experiments row with provenance, runs the trials, closes the row. Stops
-// are evaluated with job.run.stop_evaluator when the job and the sweep file both want it.
+// database as its only writer (ResultsStore: another writer is refused), records an experiments row
+// with provenance, runs the trials, closes the row. Stops are evaluated with job.run.stop_evaluator
+// when the job and the sweep file both want it.
 SweepJobResult execute_sweep(const SweepJob& job, const TrialFunction& trial,
                              const RequestValidator& validate);
 
