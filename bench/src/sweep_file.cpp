@@ -216,7 +216,10 @@ SweepSpec parse_sweep(std::string_view text, const std::string& source_name,
   spec.scenario_where = location_of(scenario);
   spec.seed = static_cast<std::uint64_t>(
       root.integer("seed", 0, 0, std::numeric_limits<std::int64_t>::max()));
-  if (const auto seeds = root.find("seeds")) spec.seeds = read_seeds(*seeds, spec.seed);
+  if (const auto seeds = root.find("seeds")) {
+    spec.seeds = read_seeds(*seeds, spec.seed);
+    spec.seeds_where = location_of(*seeds);
+  }
   spec.record_series = root.boolean("record_series", false);
   if (const auto stop_quality = root.find("stop_quality")) read_stop_quality(*stop_quality, spec);
   if (const auto base = root.optional_mapping("base")) {
@@ -276,19 +279,20 @@ void validate_sweep(const SweepSpec& spec, const RequestValidator& validate) {
   if (auto e = problem(spec, {}); !e.empty()) fail_at(spec.scenario_where, "base", e);
 
   // Every combination of axis points (seeds aside), so that values valid only together (an
-  // object and its own size keys) are judged together. On a failure, the culprit is the first
-  // assignment that fails on its own, else the whole combination.
-  std::vector<std::vector<AxisPoint>> axes;
+  // object and its own size keys) are judged together; the points are made one at a time (a
+  // grid's product is never held). On a failure, the culprit is the first assignment that fails
+  // on its own, else the whole combination.
+  check_plan_size(spec);
+  std::vector<AxisPointSource> axes;
   std::size_t combinations = 1;
   for (std::size_t i = 0; i < spec.axes.size(); ++i) {
-    axes.push_back(axis_points(spec.axes[i], spec.seed, i));
+    axes.emplace_back(spec.axes[i], spec.seed, i);
     combinations *= axes.back().size();
   }
-  combinations = std::min(combinations, kMaxValidatedCombinations);
   std::vector<std::size_t> odometer(axes.size(), 0);
   std::vector<const AxisPoint*> points(axes.size());
   for (std::size_t c = 0; c < combinations; ++c) {
-    for (std::size_t a = 0; a < axes.size(); ++a) points[a] = &axes[a][odometer[a]];
+    for (std::size_t a = 0; a < axes.size(); ++a) points[a] = &axes[a].at(odometer[a]);
     if (auto e = problem(spec, points); !e.empty()) {
       std::string keys;
       for (const auto* point : points) {

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <charconv>
+#include <limits>
 #include <map>
 #include <stdexcept>
 #include <unordered_map>
@@ -11,7 +12,6 @@
 namespace fingerbench::bench {
 namespace {
 
-constexpr std::size_t kMaxTrials = 10'000'000;  // beyond this a sweep file is surely a mistake
 constexpr const char* kSeedKey = "seed";
 
 [[noreturn]] void fail(const SourceLocation& where, const std::string& what) {
@@ -67,6 +67,32 @@ std::vector<std::string> check_swept_keys(const SweepSpec& spec) {
   }
   return swept;
 }
+
+}  // namespace
+
+void check_plan_size(const SweepSpec& spec) {
+  std::size_t combinations = 1;
+  for (const auto& axis : spec.axes) {
+    const std::size_t n = axis_size(axis);
+    if (n != 0 && combinations > kMaxTrials / n) {
+      fail(axis_where(axis),
+           "sweep has too many trials: this axis's " +
+               (n == std::numeric_limits<std::size_t>::max() ? std::string("2^64 or more")
+                                                             : std::to_string(n)) +
+               " points make more than " + std::to_string(kMaxTrials) +
+               " combinations with the axes before it");
+    }
+    combinations *= n;
+  }
+  const std::size_t seeds = std::max<std::size_t>(spec.seeds.size(), 1);
+  if (combinations > kMaxTrials / seeds) {
+    fail(spec.seeds.empty() ? spec.scenario_where : spec.seeds_where,
+         "sweep has too many trials: " + std::to_string(combinations) + " combinations x " +
+             std::to_string(seeds) + " seeds is more than " + std::to_string(kMaxTrials));
+  }
+}
+
+namespace {
 
 std::size_t depth(const std::string& key) {
   return static_cast<std::size_t>(std::count(key.begin(), key.end(), '.'));
@@ -130,17 +156,14 @@ SweepPlan expand(const SweepSpec& spec) {
   plan.name = spec.name;
   plan.swept_keys = check_swept_keys(spec);
 
+  check_plan_size(spec);
   std::vector<std::vector<AxisPoint>> points;
   std::size_t combinations = 1;
   for (std::size_t i = 0; i < spec.axes.size(); ++i) {
     points.push_back(axis_points(spec.axes[i], spec.seed, i));
     combinations *= points.back().size();
-    if (combinations > kMaxTrials) fail(axis_where(spec.axes[i]), "sweep has too many trials");
   }
   const auto seeds = spec.seeds.empty() ? derived_seeds(spec.seed, 1) : spec.seeds;
-  if (combinations * seeds.size() > kMaxTrials) {
-    fail(spec.scenario_where, "sweep has more than " + std::to_string(kMaxTrials) + " trials");
-  }
 
   std::unordered_map<std::string, std::size_t> index_of_id;
   std::vector<std::size_t> odometer(points.size(), 0);

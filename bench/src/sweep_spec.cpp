@@ -2,6 +2,7 @@
 
 #include <charconv>
 #include <cmath>
+#include <limits>
 #include <random>
 #include <stdexcept>
 #include <system_error>
@@ -129,6 +130,54 @@ std::vector<AxisPoint> axis_points(const Axis& axis, std::uint64_t sweep_seed,
   if (const auto* g = std::get_if<GridAxis>(&axis)) return grid_points(*g);
   if (const auto* z = std::get_if<ZipAxis>(&axis)) return zip_points(*z);
   return random_points(std::get<RandomAxis>(axis), sweep_seed, axis_index);
+}
+
+std::size_t axis_size(const Axis& axis) {
+  if (const auto* r = std::get_if<RandomAxis>(&axis)) return static_cast<std::size_t>(r->samples);
+  if (const auto* z = std::get_if<ZipAxis>(&axis))
+    return z->columns.empty() ? 0 : z->columns.front().values.size();
+  std::size_t n = 1;
+  for (const auto& column : std::get<GridAxis>(axis).columns) {
+    const std::size_t k = column.values.size();
+    if (k != 0 && n > std::numeric_limits<std::size_t>::max() / k)
+      return std::numeric_limits<std::size_t>::max();
+    n *= k;
+  }
+  return std::get<GridAxis>(axis).columns.empty() ? 0 : n;
+}
+
+AxisPointSource::AxisPointSource(const Axis& axis, std::uint64_t sweep_seed, std::size_t axis_index)
+    : axis_(&axis) {
+  if (const auto* g = std::get_if<GridAxis>(&axis)) {
+    if (g->columns.empty()) fail(g->where, "grid axis: no keys");
+    for (const auto& column : g->columns) {
+      if (column.values.empty()) fail(column.where, column.key + ": empty value list");
+    }
+    size_ = axis_size(axis);
+  } else if (std::holds_alternative<ZipAxis>(axis)) {
+    size_ = zip_points(std::get<ZipAxis>(axis)).size();  // a zip is as long as its lists
+  } else {
+    drawn_ = random_points(std::get<RandomAxis>(axis), sweep_seed, axis_index);
+    size_ = drawn_.size();
+  }
+}
+
+const AxisPoint& AxisPointSource::at(std::size_t i) {
+  if (!drawn_.empty()) return drawn_[i];
+  current_.clear();
+  if (const auto* z = std::get_if<ZipAxis>(axis_)) {
+    for (const auto& column : z->columns) current_.push_back(column.values[i]);
+    return current_;
+  }
+  // Mixed radix, the last list fastest (as grid_points orders them).
+  const auto& columns = std::get<GridAxis>(*axis_).columns;
+  current_.resize(columns.size());
+  for (std::size_t c = columns.size(); c-- > 0;) {
+    const auto& values = columns[c].values;
+    current_[c] = values[i % values.size()];
+    i /= values.size();
+  }
+  return current_;
 }
 
 std::vector<std::uint64_t> derived_seeds(std::uint64_t sweep_seed, std::size_t count) {

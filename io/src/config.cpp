@@ -3,6 +3,7 @@
 #include <charconv>
 #include <cmath>
 #include <fstream>
+#include <map>
 #include <set>
 #include <sstream>
 #include <system_error>
@@ -77,6 +78,30 @@ std::string_view number_text(const std::string& s) {
   return v;
 }
 
+// YAML forbids a key twice in one mapping, but yaml-cpp keeps both and lookups find the first:
+// `mass: 0.44` then `mass: -1` would run with 0.44. Refuse it, naming both places.
+void refuse_duplicate_keys(const YAML::Node& node, const std::string& name, const std::string& path,
+                           int depth = 0) {
+  if (depth > 200) throw ConfigError(mark_text(name, node.Mark()) + ": nested too deeply");
+  if (node.IsSequence()) {
+    for (std::size_t i = 0; i < node.size(); ++i)
+      refuse_duplicate_keys(node[i], name, index_path(path, i), depth + 1);
+  }
+  if (!node.IsMap()) return;
+  std::map<std::string, YAML::Mark, std::less<>> seen;
+  for (auto it = node.begin(); it != node.end(); ++it) {
+    const std::string key = it->first.IsScalar() ? it->first.Scalar() : std::string("?");
+    const auto [first, inserted] = seen.emplace(key, it->first.Mark());
+    if (!inserted) {
+      const auto line = [](const YAML::Mark& m) { return std::to_string(m.line + 1); };
+      throw ConfigError(mark_text(name, it->first.Mark()) + ": key '" + child_path(path, key) +
+                        "' appears twice in one mapping, at lines " + line(first->second) +
+                        " and " + line(it->first.Mark()) + "; keep one");
+    }
+    refuse_duplicate_keys(it->second, name, child_path(path, key), depth + 1);
+  }
+}
+
 }  // namespace
 
 ConfigOverride parse_override(std::string_view text) {
@@ -104,6 +129,11 @@ ConfigOverride parse_override(std::string_view text) {
     o.value = YAML::Load(std::string(value));
   } catch (const YAML::Exception& e) {
     throw fail("value is not valid YAML: " + e.msg);
+  }
+  try {
+    refuse_duplicate_keys(o.value, "value", "");
+  } catch (const ConfigError& e) {
+    throw fail(e.what());
   }
   return o;
 }
@@ -359,6 +389,7 @@ const std::string& ConfigDocument::name() const { return origin_->name; }
 ConfigDocument ConfigDocument::load_string(std::string_view text, std::string name) {
   try {
     YAML::Node root = YAML::Load(std::string(text));
+    refuse_duplicate_keys(root, name, "");
     return ConfigDocument(root, std::move(name));
   } catch (const YAML::Exception& e) {
     throw ConfigError(mark_text(name, e.mark) + ": " + e.msg);

@@ -155,3 +155,83 @@ TEST(SweepFile, MissingFileIsAnError) {
   EXPECT_THROW(fb::load_sweep("/nonexistent/sweep.yaml", {}, fake_validate),
                fingerbench::io::ConfigError);
 }
+
+TEST(SweepFile, NameMustNotLeadOutOfResults) {
+  for (const char* name : {"../../x", "a/b", ".hidden", "/etc/x"}) {
+    const auto e = error_of(std::string("name: '") + name + "'\nscenario: paper-cylinder\n");
+    EXPECT_NE(e.find("sweep.yaml:1:"), std::string::npos) << e;
+    EXPECT_NE(e.find("is not a plain file name"), std::string::npos) << e;
+  }
+  EXPECT_EQ(error_of("name: policies-friction_2.v3\nscenario: paper-cylinder\n"), "");
+}
+
+TEST(SweepFile, DuplicateKeysAreRefusedNamingBothLines) {
+  const auto e = error_of(
+      "name: a\nscenario: paper-cylinder\nbase:\n  object.mass: 0.44\n  object.mass: -1\n");
+  EXPECT_NE(e.find("sweep.yaml:5:3: key 'base.object.mass' appears twice in one mapping, at "
+                   "lines 4 and 5"),
+            std::string::npos)
+      << e;
+}
+
+// A grid of 10^8 points (four lists of 100) is refused from the lists' lengths, at the axis's
+// line, before anything is expanded (expanding it took 14 GB).
+TEST(SweepFile, OversizedGridIsRefusedBeforeExpansionWithItsLine) {
+  std::string values = "[";
+  for (int i = 0; i < 100; ++i) values += (i > 0 ? ", " : "") + std::to_string(0.1 + i * 1e-3);
+  values += "]";
+  const std::string text = "name: a\nscenario: paper-cylinder\naxes:\n  - grid:\n" +
+                           std::string("      object.friction: ") + values + "\n" +
+                           "      object.mass: " + values + "\n" +
+                           "      sensor.noise_std_kpa: " + values + "\n" +
+                           "      planner.bias_counts: " + values + "\n";
+  const auto e = error_of(text);
+  EXPECT_NE(e.find("sweep.yaml:5:"), std::string::npos) << e;  // the grid's mapping
+  EXPECT_NE(e.find("too many trials: this axis's 100000000 points"), std::string::npos) << e;
+  // Within the limit per axis, but not with the seeds: located at `seeds`.
+  const auto s = error_of(
+      "name: a\nscenario: paper-cylinder\nseeds: 1000000\naxes:\n  - grid:\n"
+      "      object.friction: [0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9, 1.0, 1.1]\n");
+  EXPECT_NE(s.find("sweep.yaml:3:"), std::string::npos) << s;
+  EXPECT_NE(s.find("11 combinations x 1000000 seeds"), std::string::npos) << s;
+}
+
+// The old check stopped after 20 000 combinations; a bad value first combined at combination
+// 30 000 (the first axis varies slowest) is found and located.
+TEST(SweepFile, EveryCombinationIsValidatedWithoutACap) {
+  std::string frictions = "[";
+  for (int i = 0; i < 150; ++i) frictions += std::to_string(0.2 + i * 1e-3) + ", ";
+  frictions += "heavy]";
+  std::string noises = "[";
+  for (int i = 0; i < 200; ++i) noises += (i > 0 ? ", " : "") + std::to_string(i * 1e-3);
+  noises += "]";
+  std::size_t calls = 0;
+  const fb::RequestValidator counting = [&](const fingerbench::sim::TrialRequest& r) {
+    ++calls;
+    fake_validate(r);
+  };
+  const std::string text =
+      "name: a\nscenario: paper-cylinder\naxes:\n  - grid: {object.friction: " + frictions +
+      "}\n  - grid: {sensor.noise_std_kpa: " + noises + "}\n";
+  try {
+    fb::load_sweep_string(text, "sweep.yaml", {}, counting);
+    FAIL() << "the bad value passed";
+  } catch (const std::exception& e) {
+    EXPECT_NE(std::string(e.what()).find("sweep.yaml:4:"), std::string::npos) << e.what();
+    // The column of the bad value in its line: 'heavy' alone is not a number.
+    const std::string line = "  - grid: {object.friction: " + frictions + "}";
+    EXPECT_NE(std::string(e.what()).find("sweep.yaml:4:" + std::to_string(line.find("heavy") + 1) +
+                                         ": key 'object.friction'"),
+              std::string::npos)
+        << e.what();
+  }
+  EXPECT_GT(calls, 30000u);
+  // All valid: every one of the 150 x 200 combinations is checked (plus scenario and base).
+  calls = 0;
+  frictions.replace(frictions.find("heavy"), 5, "0.9");
+  const std::string good =
+      "name: a\nscenario: paper-cylinder\naxes:\n  - grid: {object.friction: " + frictions +
+      "}\n  - grid: {sensor.noise_std_kpa: " + noises + "}\n";
+  EXPECT_EQ(fb::load_sweep_string(good, "sweep.yaml", {}, counting).plan.trials.size(), 30200u);
+  EXPECT_EQ(calls, 2u + 30200u);
+}

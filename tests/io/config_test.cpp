@@ -221,3 +221,34 @@ TEST(Config, EmitReflectsOverrides) {
 
 }  // namespace
 }  // namespace fingerbench::io
+
+namespace fingerbench::io {
+namespace {
+
+TEST(Config, DuplicateKeysAreRefusedNamingBothLines) {
+  // yaml-cpp alone keeps the first value: 0.44 would run and -1 be ignored.
+  EXPECT_EQ(
+      error_of([] { ConfigDocument::load_string("name: x\nmass: 0.44\nmass: -1\n", "o.yaml"); }),
+      "o.yaml:3:1: key 'mass' appears twice in one mapping, at lines 2 and 3; keep one");
+  // Nested, in a sequence, and in flow style, with the key path.
+  EXPECT_EQ(error_of([] {
+              ConfigDocument::load_string(
+                  "axes:\n  - grid:\n      policy: [paper]\n"
+                  "      policy: [pi]\n",
+                  "s.yaml");
+            }),
+            "s.yaml:4:7: key 'axes[0].grid.policy' appears twice in one mapping, at lines 3 and "
+            "4; keep one");
+  EXPECT_NE(error_of([] {
+              ConfigDocument::load_string("base: {a: 1, b: 2, a: 3}\n", "f.yaml");
+            }).find("key 'base.a' appears twice"),
+            std::string::npos);
+  // The same key in two mappings is fine.
+  EXPECT_NO_THROW(ConfigDocument::load_string("a: {x: 1}\nb: {x: 2}\n", "ok.yaml"));
+  // A --set value is YAML too.
+  EXPECT_NE(error_of([] { parse_override("shape={x: 1, x: 2}"); }).find("--set shape={x: 1, x: 2}"),
+            std::string::npos);
+}
+
+}  // namespace
+}  // namespace fingerbench::io

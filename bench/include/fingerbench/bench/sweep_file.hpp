@@ -40,10 +40,6 @@ namespace fingerbench::bench {
 // Checks a trial request without running it; throws (any std::exception) saying what is wrong.
 using RequestValidator = std::function<void(const sim::TrialRequest&)>;
 
-// Combinations of axis points validated before a sweep starts; beyond this (huge sweeps) the
-// remaining ones are checked when their trials run.
-inline constexpr std::size_t kMaxValidatedCombinations = 20000;
-
 struct LoadedSweep {
   std::string source_name;  // the file path as given, or the name of a string
   std::string text;         // the file's full text
@@ -57,11 +53,14 @@ SweepSpec parse_sweep(std::string_view text, const std::string& source_name,
                       std::span<const std::string> extra_sets = {});
 
 // Runs `validate` on the scenario, each base assignment, the base, then every combination of axis
-// points (seeds aside). A failure is located at the first assignment of the combination that
-// fails on its own, else at the combination. Rethrows as io::ConfigError "WHERE: key 'K': ...".
+// points (seeds aside), made one at a time (no cap, nothing materialised; an oversized plan is
+// refused first, by check_plan_size). A failure is located at the first assignment of the
+// combination that fails on its own, else at the combination. Rethrows as io::ConfigError "WHERE:
+// key 'K': ...".
 void validate_sweep(const SweepSpec& spec, const RequestValidator& validate);
 
-// parse_sweep + expand + validate_sweep. A missing file throws io::ConfigError "FILE: cannot read".
+// parse_sweep + check_plan_size + expand + validate_sweep. A missing file throws io::ConfigError
+// "FILE: cannot read".
 LoadedSweep load_sweep(const std::filesystem::path& path, std::span<const std::string> extra_sets,
                        const RequestValidator& validate);
 LoadedSweep load_sweep_string(std::string_view text, const std::string& source_name,

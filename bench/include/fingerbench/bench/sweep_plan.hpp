@@ -25,6 +25,13 @@ struct SweepPlan {
   std::string plan_hash;                // identity of the whole plan (hash of the ordered ids)
 };
 
+// Beyond this a sweep file is surely a mistake (and its plan would not fit in memory).
+inline constexpr std::size_t kMaxTrials = 10'000'000;
+
+// Refuses a plan of more than kMaxTrials trials from the axes' sizes alone, before anything is
+// expanded: std::invalid_argument naming the axis (file:line) that crosses the limit.
+void check_plan_size(const SweepSpec& spec);
+
 // 16 hex digits hashing everything that decides a trial's outcome: scenario, the overrides in
 // order, the seed. Not record_series: recording does not change the physics.
 std::string trial_id(const sim::TrialRequest& request);

@@ -87,6 +87,7 @@ struct SweepSpec {
   std::vector<Assignment> base;
   std::vector<Axis> axes;
   std::vector<std::uint64_t> seeds;  // trial seeds (< 2^63); empty = one derived from `seed`
+  SourceLocation seeds_where;        // of the `seeds` key, when given
   bool record_series = false;
   // Evaluate every stop by its counterfactual continuation (sim::evaluate_stop): one more trial
   // per stop. Does not change the plan (the trials and their ids), only what is stored.
@@ -98,6 +99,26 @@ struct SweepSpec {
 // unequal zip columns.
 std::vector<AxisPoint> axis_points(const Axis& axis, std::uint64_t sweep_seed,
                                    std::size_t axis_index);
+
+// How many points an axis has, computed without making them (a grid's is the product of its
+// lists' lengths); SIZE_MAX when that overflows.
+std::size_t axis_size(const Axis& axis);
+
+// An axis's points one at a time, without materialising a grid's cartesian product (a random
+// axis draws its samples once, at construction: they come from one generator in order).
+class AxisPointSource {
+ public:
+  AxisPointSource(const Axis& axis, std::uint64_t sweep_seed, std::size_t axis_index);
+  std::size_t size() const { return size_; }
+  // Point `i` (< size()), as axis_points(...)[i].
+  const AxisPoint& at(std::size_t i);
+
+ private:
+  const Axis* axis_;
+  std::size_t size_ = 0;
+  std::vector<AxisPoint> drawn_;  // random axes only
+  AxisPoint current_;
+};
 
 // `count` trial seeds derived from a sweep seed, each below 2^31.
 std::vector<std::uint64_t> derived_seeds(std::uint64_t sweep_seed, std::size_t count);
