@@ -39,15 +39,38 @@ int run_merge(int argc, char** argv) {
 }
 
 int run_export(int argc, char** argv) {
-  ArgParser p("fingerbench export", "Export a results database as one flat CSV row per trial.");
+  ArgParser p("fingerbench export", "Export a results database as CSV tables for pandas and R.");
   p.positional("DB", "results database");
-  p.option("--csv", "FILE", "CSV file to write", Required::Yes);
+  p.option("--csv", "FILE", "CSV file to write, or - for standard output", Required::Yes);
+  p.flag("--all-params",
+         "also one in_force.PATH column per parameter in force in each trial (mass, thresholds, "
+         "...), not only the overrides");
+  p.flag("--events", "one row per decision event instead of per trial");
+  p.flag("--series", "one row per 30 Hz sample (sweeps with record_series) instead of per trial");
   p.epilog(
-      "Columns: the trials table, derived totals, and param.KEY for every override key\n"
-      "(schema in results/README.md). pandas: pd.read_csv(FILE); R: read.csv(FILE).\n");
+      "Trials: the trials table, derived totals, param.KEY for every override key (object and\n"
+      "policy are trials columns). Events and series: long tables, each row led by trial_index,\n"
+      "trial_id, scenario, object, policy, seed, outcome. A missing value is an empty field;\n"
+      "integer columns (0/1 flags too) hold integers. Schema in results/README.md.\n"
+      "pandas: pd.read_csv(FILE, dtype_backend='numpy_nullable'); R: read.csv(FILE).\n"
+      "A FIFO, device or symbolic link is written in place, a regular file replaced atomically.\n");
   const Args args = p.parse(argc, argv);
-  const auto rows = bench::export_csv(args.get("DB"), args.get("--csv"));
-  std::cout << args.get("--csv") << ": " << rows << " trials\n";
+  bench::ExportOptions options;
+  options.all_params = args.flag("--all-params");
+  if (args.flag("--events") && args.flag("--series"))
+    throw UsageError("fingerbench export: --events and --series are separate tables; give one");
+  if (args.flag("--events")) options.table = bench::ExportTable::Events;
+  if (args.flag("--series")) options.table = bench::ExportTable::Series;
+  if (options.all_params && options.table != bench::ExportTable::Trials)
+    throw UsageError("fingerbench export: --all-params is for the trials table");
+  const std::string out = args.get("--csv");
+  const auto rows = bench::export_csv(args.get("DB"), out, options);
+  const char* what = options.table == bench::ExportTable::Events   ? " events"
+                     : options.table == bench::ExportTable::Series ? " samples"
+                                                                   : " trials";
+  // With the CSV on standard output, the count goes to standard error.
+  (out == "-" ? std::cerr : std::cout)
+      << (out == "-" ? "standard output" : out) << ": " << rows << what << "\n";
   return 0;
 }
 

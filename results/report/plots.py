@@ -133,6 +133,8 @@ def load_csv(path):
             if r["outcome"] == "error":
                 continue
             params = {k[len("param."):]: v for k, v in r.items() if k.startswith("param.") and v}
+            for k in ("object", "policy"):  # trials columns, so no param.object/param.policy
+                params.setdefault(k, r[k])
             t.rows.append({"trial_index": int(r["trial_index"]), "policy": r["policy"],
                            "object": r["object"], "outcome": r["outcome"],
                            "slip_mm": as_number(r["slip_mm"]),

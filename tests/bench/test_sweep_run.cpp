@@ -392,12 +392,13 @@ TEST_F(SweepRun, CsvExportHasOneRowPerTrialAndParamColumns) {
   std::getline(in, header);
   EXPECT_EQ(header.rfind("trial_index,trial_id,", 0), 0u) << header;
   for (const char* column :
-       {"outcome", "peak_pressure_kpa", "param.policy", "param.object.friction",
+       {"outcome", "peak_pressure_kpa", ",policy,", "param.object.friction",
         "param.sensor.noise_std_kpa", "param.object.mass", "stop_evaluated", "stop_justified",
         "counterfactual_outcome", "counterfactual_slip_mm", "stop_note"}) {
     EXPECT_NE(header.find(column), std::string::npos) << column;
   }
   EXPECT_EQ(header.find("params_json"), std::string::npos);
+  EXPECT_EQ(header.find("param.policy"), std::string::npos);  // the policy column says it
   std::size_t rows = 0;
   for (std::string line; std::getline(in, line);) {
     ++rows;
