@@ -5,6 +5,7 @@
 
 #include <atomic>
 #include <cerrno>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <iomanip>
@@ -73,9 +74,12 @@ void check_writable_folder(const std::filesystem::path& dir, const std::string& 
   if (!std::filesystem::is_directory(existing, ec))
     throw std::runtime_error(option + " " + dir.string() + ": " + existing.string() +
                              " is not a folder");
-  if (access(existing.c_str(), W_OK | X_OK) != 0)
+  // Permissions do not tell (root, read-only mounts): make and remove a probe folder there.
+  std::string probe = (existing / ".fingerbench-probe-XXXXXX").string();
+  if (mkdtemp(probe.data()) == nullptr)
     throw std::runtime_error(option + " " + dir.string() + ": cannot write in " +
                              existing.string() + " (" + std::strerror(errno) + ")");
+  rmdir(probe.c_str());
 }
 
 bench::Shard shard_argument(const Args& args) {

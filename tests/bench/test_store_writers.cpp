@@ -394,3 +394,48 @@ TEST_F(StoreWriters, OutAsAFolderOrInAReadOnlyFolderSaysSo) {
   EXPECT_NE(e.find("the folder must be writable"), std::string::npos) << e;
   if (geteuid() != 0) fs::permissions(read_only, fs::perms::owner_all);
 }
+
+// Through the CLI: what is wrong with --report or the sweep's name is said before any trial
+// runs, with exit 1 and no database.
+TEST_F(StoreWriters, CommandLineChecksReportFolderAndNameBeforeTheSweep) {
+  std::ofstream(dir_ / "a-file") << "x";
+  const auto db = dir_ / "r.sqlite";
+  const auto log = dir_ / "r.log";
+  const std::vector<std::string> sweep = {kBinary.string(), "sweep", sweep_.string(),
+                                          "--fake-trials",  "--out", db.string()};
+  auto with = [&](std::vector<std::string> extra) {
+    auto c = sweep;
+    c.insert(c.end(), extra.begin(), extra.end());
+    return fb::run_program(c, {log, {}});
+  };
+  EXPECT_EQ(with({"--report", (dir_ / "a-file").string()}), 1);
+  EXPECT_NE(
+      read(log).find("--report " + (dir_ / "a-file").string() + ": exists and is not a folder"),
+      std::string::npos)
+      << read(log);
+  EXPECT_EQ(with({"--report", (dir_ / "a-file" / "sub").string()}), 1);
+  EXPECT_NE(read(log).find("is not a folder"), std::string::npos) << read(log);
+  EXPECT_FALSE(fs::exists(db));
+  if (geteuid() == 0) {  // root writes anywhere but in sysfs
+    EXPECT_EQ(with({"--report", "/sys/fingerbench-report"}), 1);
+    EXPECT_NE(read(log).find("cannot write in /sys"), std::string::npos) << read(log);
+  }
+  EXPECT_FALSE(fs::exists(db));
+
+  // The default --out is results/NAME.sqlite: a name with a path is refused at its line.
+  std::ofstream(dir_ / "escape.yaml") << "name: ../../x\nscenario: paper-cylinder\n";
+  EXPECT_EQ(
+      fb::run_program({kBinary.string(), "sweep", (dir_ / "escape.yaml").string(), "--fake-trials"},
+                      {log, {}}),
+      1);
+  EXPECT_NE(read(log).find("escape.yaml:1:7: key 'name': '../../x' is not a plain file name"),
+            std::string::npos)
+      << read(log);
+  // --out a folder.
+  EXPECT_EQ(fb::run_program({kBinary.string(), "sweep", sweep_.string(), "--fake-trials", "--out",
+                             dir_.string()},
+                            {log, {}}),
+            1);
+  EXPECT_NE(read(log).find("is a folder; a results database is a file"), std::string::npos)
+      << read(log);
+}
