@@ -7,6 +7,7 @@
 #include <unistd.h>
 
 #include <array>
+#include <chrono>
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -438,4 +439,43 @@ TEST_F(StoreWriters, CommandLineChecksReportFolderAndNameBeforeTheSweep) {
             1);
   EXPECT_NE(read(log).find("is a folder; a results database is a file"), std::string::npos)
       << read(log);
+}
+
+// kill -9 of a real `fingerbench merge` part-way: whatever it left beside OUT (its temporary
+// database and WAL, the lock file) is gone after the next merge into OUT, which succeeds.
+TEST_F(StoreWriters, KilledMergeLeavesNothingAfterTheNextOne) {
+  std::ofstream(dir_ / "big.yaml")
+      << "name: big\nscenario: paper-cylinder\nseeds: 400\nrecord_series: true\naxes:\n"
+         "  - grid: {policy: [paper, open-loop], object.friction: [0.3, 0.6, 0.9]}\n";
+  auto big = job("big.sqlite");
+  big.sweep_file = dir_ / "big.yaml";
+  run(big);
+  const auto out = dir_ / "merged.sqlite";
+  bool left_something = false;
+  for (int delay_ms = 40; delay_ms <= 640 && !left_something; delay_ms *= 2) {
+    fs::remove(out);
+    const pid_t child = fork();
+    ASSERT_GE(child, 0);
+    if (child == 0) {
+      execl(kBinary.c_str(), kBinary.c_str(), "merge", out.c_str(), (dir_ / "big.sqlite").c_str(),
+            static_cast<char*>(nullptr));
+      _exit(127);
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(delay_ms));
+    kill(child, SIGKILL);
+    int status = 0;
+    waitpid(child, &status, 0);
+    for (const auto& name : files())
+      left_something |= name.starts_with("merged.sqlite.tmp-") || name == "merged.sqlite.lock";
+  }
+  fs::remove(out);  // if the last attempt finished before its kill
+  const fs::path inputs[] = {dir_ / "big.sqlite"};
+  EXPECT_EQ(fb::merge_databases(out, inputs).trials, 2400u);
+  EXPECT_EQ(scalar_text(out, "PRAGMA integrity_check"), "ok");
+  auto names = files();
+  std::erase_if(names,
+                [](const std::string& n) { return n.ends_with("-wal") || n.ends_with("-shm"); });
+  const std::vector<std::string> expected = {"big.sqlite", "big.yaml", "merged.sqlite"};
+  EXPECT_EQ(names, expected);
+  RecordProperty("killed_merge_left_files", left_something ? 1 : 0);
 }
