@@ -52,7 +52,8 @@ int run_export(int argc, char** argv) {
       "policy are trials columns). Events and series: long tables, each row led by trial_index,\n"
       "trial_id, scenario, object, policy, seed, outcome. A missing value is an empty field;\n"
       "integer columns (0/1 flags too) hold integers. Schema in results/README.md.\n"
-      "pandas: pd.read_csv(FILE, dtype_backend='numpy_nullable'); R: read.csv(FILE).\n"
+      "pandas: pd.read_csv(FILE) (dtype={'stop_justified': 'Int64'} keeps integers with <NA>);\n"
+      "R: read.csv(FILE).\n"
       "A FIFO, device or symbolic link is written in place, a regular file replaced atomically.\n");
   const Args args = p.parse(argc, argv);
   bench::ExportOptions options;
