@@ -57,13 +57,13 @@ std::string cpu_model() {
   return "unknown";
 }
 
+}  // namespace
+
 std::string host_name() {
   std::array<char, 256> name{};
   if (gethostname(name.data(), name.size() - 1) != 0) return "unknown";
   return name.data();
 }
-
-}  // namespace
 
 Provenance collect_provenance() {
   Provenance p;

@@ -17,12 +17,6 @@
 namespace fingerbench::bench {
 namespace {
 
-std::string host_name() {
-  std::array<char, 256> name{};
-  if (gethostname(name.data(), name.size() - 1) != 0) return "unknown";
-  return name.data();
-}
-
 std::string read_all(int fd) {
   std::string text;
   std::array<char, 512> buffer{};

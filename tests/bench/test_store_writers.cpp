@@ -19,6 +19,7 @@
 
 #include "fingerbench/bench/fake_trial.hpp"
 #include "fingerbench/bench/merge.hpp"
+#include "fingerbench/bench/provenance.hpp"
 #include "fingerbench/bench/results_store.hpp"
 #include "fingerbench/bench/sqlite.hpp"
 #include "fingerbench/bench/subprocess.hpp"
@@ -45,11 +46,7 @@ axes:
 )";
 constexpr std::int64_t kTrials = 2 * 3 * 2;
 
-std::string host() {
-  std::array<char, 256> name{};
-  gethostname(name.data(), name.size() - 1);
-  return name.data();
-}
+std::string host() { return fb::host_name(); }
 
 std::string read(const fs::path& p) {
   std::ifstream in(p);

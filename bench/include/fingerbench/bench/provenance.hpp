@@ -17,6 +17,9 @@ struct Provenance {
 
 Provenance collect_provenance();
 
+// gethostname(), "unknown" when it fails.
+std::string host_name();
+
 // Now, as ISO 8601 UTC with milliseconds ("2024-05-01T12:34:56.789Z").
 std::string utc_timestamp();
 
