@@ -18,6 +18,8 @@ PACKAGES=(
   clang
   # the kernel-CAN test: a guest kernel booted under QEMU with a busybox initramfs
   qemu-system-x86 busybox-static cpio
+  # the Slurm test (tests/slurm/run.sh): munged, slurmctld, slurmd and the client commands
+  slurm-wlm slurm-client munge
 )
 
 missing=()

@@ -22,3 +22,6 @@ endforeach()
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/qemu/CMakeLists.txt)
   add_subdirectory(qemu)
 endif()
+
+# The Slurm test (a real munged, slurmctld and slurmd on localhost); label slurm.
+add_subdirectory(slurm)
