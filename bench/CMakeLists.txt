@@ -2,6 +2,17 @@
 fingerbench_module(fb_bench PUBLIC_DEPS fb_core fb_io fb_objects fb_sim fb_hw SQLite::SQLite3
                    Threads::Threads)
 
+# The git revision the binary is built from (provenance, --version, summary.json): regenerated
+# on every build, rewritten only when it changed.
+set(FB_REVISION_HEADER ${CMAKE_CURRENT_BINARY_DIR}/generated/fingerbench_git_revision.h)
+add_custom_target(fingerbench_git_revision
+                  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+                          -DOUTPUT=${FB_REVISION_HEADER} -P ${PROJECT_SOURCE_DIR}/cmake/GitRevision.cmake
+                  BYPRODUCTS ${FB_REVISION_HEADER}
+                  COMMENT "git revision of the source tree")
+add_dependencies(fb_bench fingerbench_git_revision)
+target_include_directories(fb_bench PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
+
 file(GLOB FB_CLI_SOURCES CONFIGURE_DEPENDS cli/*.cpp)
 add_executable(fingerbench ${FB_CLI_SOURCES})
 target_include_directories(fingerbench PRIVATE cli)

@@ -25,3 +25,6 @@ endif()
 
 # The Slurm test (a real munged, slurmctld and slurmd on localhost); label slurm.
 add_subdirectory(slurm)
+
+# The install test (cmake --install into a temporary prefix); label install.
+add_subdirectory(install)

@@ -1,5 +1,6 @@
 // fingerbench run: one trial of a scenario in simulation, written to a folder (series.csv,
 // summary.json, figure.png). Nothing is written unless the whole trial succeeded.
+#include <algorithm>
 #include <filesystem>
 #include <iostream>
 #include <string>
@@ -7,8 +8,10 @@
 
 #include "args.hpp"
 #include "commands.hpp"
+#include "data_dir.hpp"
 #include "fingerbench/bench/subprocess.hpp"
 #include "fingerbench/bench/trial_folder.hpp"
+#include "fingerbench/core/policy_registry.hpp"
 #include "fingerbench/sim/trial.hpp"
 
 namespace fingerbench::cli {
@@ -24,20 +27,33 @@ std::pair<std::string, std::string> split_override(const std::string& text) {
 }  // namespace
 
 int run_run(int argc, char** argv) {
-  ArgParser p("fingerbench run", "Run one trial of a scenario in simulation.");
-  p.option("--scenario", "NAME", "scenario name (scenarios/NAME.yaml) or path");
-  p.option("--object", "NAME", "catalogue object (uses the 'default' scenario)");
-  p.option("--policy", "NAME", "policy (open-loop, paper, paper-no-change, ...)");
-  p.repeated("--set", "KEY=VALUE", "override a scenario value, e.g. object.mass=0.35");
+  ArgParser p("fingerbench run",
+              "Run one trial of a scenario in simulation. Exactly one of --scenario and --object\n"
+              "is required.");
+  p.option("--scenario", "NAME", "scenario name (fingerbench list scenarios) or a .yaml path");
+  p.option("--object", "NAME", "catalogue object, run in the 'default' scenario");
+  p.option("--policy", "NAME", "policy, one of those below [default: the scenario's]");
+  p.repeated("--set", "KEY=VALUE",
+             "override a scenario value, e.g. object.mass=0.35 (fingerbench list keys)");
   p.option("--seed", "N", "seed of the sensor noise and planner errors", "0");
   p.option("--out", "DIR", "output folder", Required::Yes);
   p.flag("--no-figure", "do not plot figure.png");
-  p.epilog("Writes DIR/series.csv, DIR/summary.json and DIR/figure.png.\n");
+  std::string policies = "policies:\n";
+  std::size_t width = 0;
+  for (const core::PolicyInfo& info : core::policy_catalogue())
+    width = std::max(width, info.name.size());
+  for (const core::PolicyInfo& info : core::policy_catalogue())
+    policies += "  " + std::string(info.name) + std::string(width + 2 - info.name.size(), ' ') +
+                std::string(info.summary) + "\n";
+  p.epilog(policies +
+           "\nWrites DIR/series.csv, DIR/summary.json (with the git revision fingerbench was\n"
+           "built from) and DIR/figure.png.\n\n" +
+           data_dir_help());
   const Args args = p.parse(argc, argv);
   const auto scenario = args.find("--scenario");
   const auto object = args.find("--object");
   if (scenario.has_value() == object.has_value())
-    throw UsageError("fingerbench run: give exactly one of --scenario or --object");
+    throw UsageError("fingerbench run: exactly one of --scenario and --object is required");
 
   sim::TrialRequest request;
   request.scenario = scenario ? *scenario : "default";

@@ -8,6 +8,8 @@
 
 #include "args.hpp"
 #include "commands.hpp"
+#include "data_dir.hpp"
+#include "fingerbench/bench/provenance.hpp"
 
 namespace {
 
@@ -36,6 +38,8 @@ constexpr Subcommand kSubcommands[] = {
      run_hand_emu},
     {"validate", "measure the simulator against physics and the paper (the fidelity suite)",
      run_validate},
+    {"list", "list the policies, objects, scenarios or --set keys, a line of description each",
+     run_list},
 };
 
 void print_help(std::ostream& out) {
@@ -46,7 +50,9 @@ void print_help(std::ostream& out) {
   for (const Subcommand& s : kSubcommands) width = std::max(width, s.name.size());
   for (const Subcommand& s : kSubcommands)
     out << "  " << s.name << std::string(width + 2 - s.name.size(), ' ') << s.summary << '\n';
-  out << "\noptions:\n  -h, --help  show this help\n  --version   print the version\n";
+  out << "\noptions:\n  -h, --help  show this help\n"
+         "  --version   print the version and the git revision it was built from\n\n"
+      << data_dir_help();
 }
 
 int dispatch(int argc, char** argv) {
@@ -60,7 +66,8 @@ int dispatch(int argc, char** argv) {
     return 0;
   }
   if (first == "--version") {
-    std::cout << "fingerbench " << FINGERBENCH_VERSION << '\n';
+    std::cout << "fingerbench " << FINGERBENCH_VERSION << " (git "
+              << fingerbench::bench::build_git_revision() << ")\n";
     return 0;
   }
   for (const Subcommand& s : kSubcommands) {
@@ -91,6 +98,7 @@ std::string one_line(std::string_view s) {
 
 int main(int argc, char** argv) {
   try {
+    use_installed_data_if_present();
     return dispatch(argc, argv);
   } catch (const std::exception& e) {
     std::cerr << "fingerbench: error: " << one_line(e.what()) << '\n';

@@ -9,41 +9,14 @@
 #include <cstdio>
 #include <ctime>
 #include <fstream>
-#include <memory>
 
-#ifndef FINGERBENCH_SOURCE_DIR
-#define FINGERBENCH_SOURCE_DIR "."
-#endif
+#include "fingerbench_git_revision.h"  // generated at build time (bench/CMakeLists.txt)
 #ifndef FINGERBENCH_VERSION
 #define FINGERBENCH_VERSION "unknown"
 #endif
 
 namespace fingerbench::bench {
 namespace {
-
-// First line of a shell command's standard output; empty when it fails.
-std::string first_line_of(const std::string& command) {
-  const std::unique_ptr<FILE, int (*)(FILE*)> pipe(popen(command.c_str(), "r"), pclose);
-  if (!pipe) return {};
-  std::string out;
-  std::array<char, 256> buffer{};
-  while (fgets(buffer.data(), static_cast<int>(buffer.size()), pipe.get()) != nullptr) {
-    out += buffer.data();
-    if (!out.empty() && out.back() == '\n') break;
-  }
-  while (!out.empty() && (out.back() == '\n' || out.back() == '\r')) out.pop_back();
-  return out;
-}
-
-std::string git_revision() {
-  const std::string git = std::string("git -C '") + FINGERBENCH_SOURCE_DIR + "' ";
-  std::string revision = first_line_of(git + "rev-parse HEAD 2>/dev/null");
-  if (revision.empty()) return "unknown";
-  if (!first_line_of(git + "status --porcelain --untracked-files=no 2>/dev/null").empty()) {
-    revision += "+dirty";
-  }
-  return revision;
-}
 
 std::string cpu_model() {
   std::ifstream in("/proc/cpuinfo");
@@ -65,9 +38,11 @@ std::string host_name() {
 
 }  // namespace
 
+std::string build_git_revision() { return FINGERBENCH_GIT_REVISION; }
+
 Provenance collect_provenance() {
   Provenance p;
-  p.git_revision = git_revision();
+  p.git_revision = build_git_revision();
   p.host = host_name();
   p.cpu_model = cpu_model();
   p.compiler = __VERSION__;

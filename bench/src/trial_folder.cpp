@@ -5,6 +5,7 @@
 #include <iomanip>
 #include <sstream>
 
+#include "fingerbench/bench/provenance.hpp"
 #include "fingerbench/io/files.hpp"
 
 namespace fingerbench::bench {
@@ -52,7 +53,11 @@ std::string series_csv(const sim::TrialResult& r) {
 void write_trial_folder(const std::filesystem::path& dir, const sim::TrialResult& result) {
   std::filesystem::create_directories(dir);
   io::write_text_file_atomically(dir / "series.csv", series_csv(result));
-  io::write_text_file_atomically(dir / "summary.json", sim::summary_json(result).dump(2) + "\n");
+  nlohmann::json summary = sim::summary_json(result);
+  // Which build produced the trial: the revision fingerbench was compiled from.
+  summary["build"] = {{"git_revision", build_git_revision()},
+                      {"fingerbench_version", FINGERBENCH_VERSION}};
+  io::write_text_file_atomically(dir / "summary.json", summary.dump(2) + "\n");
 }
 
 std::filesystem::path default_figure6_script() {

@@ -15,6 +15,9 @@ struct ConfigOrigin {
   struct Applied {
     std::string path;  // display path of the node the override replaced, e.g. "pads[0].rows"
     std::string text;  // the override as given
+    // The part of the typed key above this document ("object." when the scenario routed
+    // `--set object.mass=...` to the object file), so messages name the key as typed.
+    std::string key_prefix;
   };
   std::string name;
   std::vector<Applied> overrides;  // in order of application; later ones win
@@ -113,17 +116,33 @@ ConfigValue::ConfigValue(std::shared_ptr<const detail::ConfigOrigin> origin, YAM
                          std::string path, std::shared_ptr<detail::MapState> parent)
     : origin_(std::move(origin)), node_(node), path_(std::move(path)), parent_(std::move(parent)) {}
 
-std::string ConfigValue::where() const {
+namespace {
+
+// The override that set the node at `path`, if any (the last one wins).
+const detail::ConfigOrigin::Applied* applied_at(const detail::ConfigOrigin& origin,
+                                                const std::string& path) {
   const detail::ConfigOrigin::Applied* from = nullptr;
-  for (const auto& o : origin_->overrides)
-    if (is_within(path_, o.path)) from = &o;
-  if (from) return "--set " + from->text;
+  for (const auto& o : origin.overrides)
+    if (is_within(path, o.path)) from = &o;
+  return from;
+}
+
+// A key path as the user typed it: with the routing prefix when an override set it.
+std::string shown_path(const detail::ConfigOrigin& origin, const std::string& path) {
+  const detail::ConfigOrigin::Applied* from = applied_at(origin, path);
+  return from ? from->key_prefix + path : path;
+}
+
+}  // namespace
+
+std::string ConfigValue::where() const {
+  if (const auto* from = applied_at(*origin_, path_)) return "--set " + from->text;
   return mark_text(origin_->name, node_ ? node_.Mark() : YAML::Mark::null_mark());
 }
 
 void ConfigValue::fail(std::string_view what) const {
   std::string msg = where() + ": ";
-  if (!path_.empty()) msg += "key '" + path_ + "': ";
+  if (!path_.empty()) msg += "key '" + shown_path(*origin_, path_) + "': ";
   msg += what;
   throw ConfigError(msg);
 }
@@ -341,7 +360,7 @@ void ConfigMap::finish() const {
       std::string known;
       for (const std::string& n : s->known) known += (known.empty() ? "" : ", ") + n;
       if (!errors.empty()) errors += "; ";
-      errors += k.where() + ": key '" + k.path() + "': unknown key";
+      errors += k.where() + ": key '" + shown_path(*self_.origin_, k.path()) + "': unknown key";
       if (!known.empty()) errors += " (known keys: " + known + ")";
     }
   }
@@ -414,7 +433,15 @@ void ConfigDocument::apply_override(const ConfigOverride& o) {
       node.reset(next);
     }
   }
-  origin_->overrides.push_back({path, o.text});
+  // A caller that routed `--set object.mass=...` here stripped "object." from o.keys: keep it
+  // for messages.
+  const std::string typed = o.text.substr(0, o.text.find('='));
+  std::string joined;
+  for (const std::string& k : o.keys) joined += (joined.empty() ? "" : ".") + k;
+  std::string prefix;
+  if (typed.size() > joined.size() && typed.ends_with("." + joined))
+    prefix = typed.substr(0, typed.size() - joined.size());
+  origin_->overrides.push_back({path, o.text, prefix});
 }
 
 void ConfigDocument::apply_overrides(std::span<const std::string> texts, std::string_view prefix) {

@@ -123,15 +123,18 @@ Scenario load_scenario(const std::string& name_or_path, std::span<const std::str
     if (!std::filesystem::exists(path)) {
       std::string known;
       for (const std::string& n : scenario_names()) known += (known.empty() ? "" : ", ") + n;
-      throw io::ConfigError("unknown scenario '" + name_or_path + "' (known: " + known + ")");
+      throw io::ConfigError("unknown scenario '" + name_or_path + "': no " + path.string() +
+                            " (known: " + known +
+                            "; FINGERBENCH_DATA_DIR=DIR reads DIR/scenarios instead)");
     }
   }
-  // Split the overrides: object ones go to the object loader, the rest to the scenario document.
+  // Split the overrides: object ones go to the object loader (which drops the "object." of the
+  // key, keeping it in messages), the rest to the scenario document.
   std::vector<std::string> object_sets;
   std::vector<std::string> scenario_sets;
   for (const std::string& o : overrides) {
     if (starts_with(o, "object."))
-      object_sets.push_back(o.substr(7));
+      object_sets.push_back(o);
     else
       scenario_sets.push_back(o);
   }

@@ -186,7 +186,7 @@ TEST(Config, PrefixedOverridesApplyToASubTree) {
   EXPECT_DOUBLE_EQ(root.number("mass_kg"), 0.9);
   EXPECT_FALSE(root.has("seed"));
   EXPECT_EQ(error_of([&] { root.number("friction"); }),
-            "--set object.friction=x: key 'friction': expected a number, got 'x'");
+            "--set object.friction=x: key 'object.friction': expected a number, got 'x'");
 }
 
 TEST(Config, ParseErrorsAndMissingFiles) {

@@ -6,8 +6,7 @@
 namespace fingerbench::bench {
 
 struct Provenance {
-  std::string git_revision;  // `git rev-parse HEAD` of the source tree, "+dirty" if modified;
-                             // "unknown" when git or the tree is unavailable
+  std::string git_revision;  // build_git_revision()
   std::string host;
   std::string cpu_model;  // "model name" of /proc/cpuinfo
   std::string compiler;   // __VERSION__ of the compiler that built fingerbench
@@ -16,6 +15,11 @@ struct Provenance {
 };
 
 Provenance collect_provenance();
+
+// The git revision fingerbench was built from: `git rev-parse HEAD` of the source tree at build
+// time (cmake/GitRevision.cmake), "+dirty" when a tracked file differed from it; "unknown" when
+// built outside a git checkout. Not the tree's HEAD at run time, which may have moved on.
+std::string build_git_revision();
 
 // Now, as ISO 8601 UTC with milliseconds ("2024-05-01T12:34:56.789Z").
 std::string utc_timestamp();

@@ -1,7 +1,8 @@
 #pragma once
 // One trial as a folder, as `fingerbench run` writes it and results/plots/figure6.py reads it:
 // series.csv (the 30 Hz series with the decision events of each sample) and summary.json
-// (sim::summary_json). The report's Figure-6 plots of chosen trials use the same folders.
+// (sim::summary_json, plus "build": the git revision and version of this fingerbench). The report's
+// Figure-6 plots of chosen trials use the same folders.
 #include <filesystem>
 #include <string>
 
