@@ -29,7 +29,7 @@ import os, sqlite3, sys
 n, paths = int(sys.argv[1]), sys.argv[2:]
 bad = []
 for k, path in enumerate(paths, start=1):
-    if not os.path.exists(path):
+    if not os.path.isfile(path):
         bad.append(f"{path}: missing")
         continue
     db = sqlite3.connect(f"file:{path}?mode=ro", uri=True)

@@ -7,12 +7,13 @@
 # files; proctrack/linuxproc, no cgroups, one node with 2 CPUs) on localhost from a configuration
 # generated in a temporary folder, then:
 #   1. submit.sh refuses task indices outside the shards, before submitting anything;
-#   2. submit.sh runs the sweep as a 4-shard array (1 CPU per task) and the merge after it;
-#   3. the merged export equals an unsharded sweep's, apart from timing and experiment columns;
-#   4. a task index outside 1..N submitted by hand fails with the reason in its log;
-#   5. the recovery: submit.sh --tasks 3 reruns shard 3 (resumed: nothing left to run) and a new
-#      merge, which gives the same database;
-#   6. a requeued task appends to its log: both attempts are in it.
+#   2. a 4-shard array (1 CPU per task) whose shard 3 fails: its log says why, the merge queued
+#      after the array is cancelled, and merge.sh by hand refuses, naming the missing shard;
+#   3. the documented recovery, submit.sh --tasks 3, reruns shard 3 and merges;
+#   4. the merged export equals an unsharded sweep's, apart from wall times and experiment ids;
+#   5. a task index outside 1..N submitted by hand fails with the reason in its log;
+#   6. a shard resubmitted with nothing left to run (resumed) leaves the merge unchanged;
+#   7. a requeued task appends to its log: both attempts are in it.
 # Every daemon it started is stopped on exit, also on failure. Exit 77 (skip) with the reason
 # when not root or a package is missing.
 set -euo pipefail
@@ -177,17 +178,36 @@ for spec in 0-3 1-8:2 5; do
 done
 [ -z "$(squeue -h)" ] || fail "a refused submission queued a job"
 
-step "2. a 4-shard array and its merge"
+step "2. a 4-shard array whose shard 3 fails: the merge is cancelled, merge.sh refuses"
+# A directory where shard 3's database belongs: that task fails, the others succeed.
+mkdir -p "results/$name-shards/shard-3-of-4.sqlite"
 read -r array merge < <("$submit" --cpus 1 "$sweep" 4 results | tail -n 1)
-[ "$(wait_job "$array")" = COMPLETED ] || fail "array $array: $(job_state "$array")"
-[ "$(wait_job "$merge")" = COMPLETED ] || fail "merge $merge: $(job_state "$merge")"
+wait_job "$array" >/dev/null
 for k in 1 2 3 4; do
+  want=COMPLETED
+  [ "$k" = 3 ] && want=FAILED
+  [ "$(job_state "${array}_$k")" = "$want" ] || fail "task $k: $(job_state "${array}_$k")"
   grep -q "shard $k/4" "results/$name-logs/fingerbench-sweep-${array}_$k.out" ||
     fail "no log of shard $k in results/$name-logs"
 done
+grep -q "cannot open" "results/$name-logs/fingerbench-sweep-${array}_3.out" ||
+  fail "the failed task's log does not say why"
+[ "$(wait_job "$merge")" = CANCELLED ] || fail "merge after a failed task: $(job_state "$merge")"
+rmdir "results/$name-shards/shard-3-of-4.sqlite"
+if out=$("$src/results/slurm/merge.sh" "$name" 4 results 2>&1); then
+  fail "merge.sh merged without shard 3"
+fi
+grep -q "shard results/$name-shards/shard-3-of-4.sqlite: missing" <<<"$out" ||
+  fail "merge.sh without shard 3: $out"
+[ ! -e "results/$name.sqlite" ] || fail "a refused merge wrote results/$name.sqlite"
+
+step "3. recovery: submit.sh --tasks 3 reruns shard 3 alone and merges"
+read -r array3 merge3 < <("$submit" --cpus 1 --tasks 3 "$sweep" 4 results | tail -n 1)
+[ "$(wait_job "$array3")" = COMPLETED ] || fail "shard 3 rerun: $(job_state "$array3")"
+[ "$(wait_job "$merge3")" = COMPLETED ] || fail "merge after the rerun: $(job_state "$merge3")"
 [ -f "results/$name-report/report.md" ] || fail "the merge wrote no report"
 
-step "3. merged export equals the unsharded sweep's"
+step "4. merged export equals the unsharded sweep's"
 "$fingerbench" sweep "$sweep" --jobs 2 --out whole.sqlite 2>/dev/null
 "$fingerbench" export whole.sqlite --csv whole.csv
 "$fingerbench" export "results/$name.sqlite" --csv merged.csv
@@ -212,21 +232,20 @@ compare_exports whole.csv merged.csv
 [ "$(python3 -c 'import csv,sys; print(len(list(csv.DictReader(open(sys.argv[1])))))' merged.csv)" \
   = 8 ] || fail "the merged database does not hold the sweep's 8 trials"
 
-step "4. a task index outside 1..N fails, saying why"
+step "5. a task index outside 1..N fails, saying why"
 bad=$(sbatch --parsable --array=5 --cpus-per-task=1 --output="$T/work/bad-%a.out" \
   "$src/results/slurm/sweep-array.sh" "$sweep" 4 results)
 [ "$(wait_job "$bad")" = FAILED ] || fail "task 5 of 4 did not fail: $(job_state "$bad")"
 grep -q "array task 5 is not a shard of 1..4" bad-5.out || fail "task 5 of 4: $(cat bad-5.out)"
 
-step "5. recovery: shard 3 resubmitted alone, then merged again"
-cp "results/$name.sqlite" first.sqlite
-read -r array3 merge3 < <("$submit" --cpus 1 --tasks 3 "$sweep" 4 results | tail -n 1)
-[ "$(wait_job "$array3")" = COMPLETED ] || fail "shard 3 rerun: $(job_state "$array3")"
+step "6. a shard resubmitted when nothing is left to run changes nothing"
+read -r array3 merge3 < <("$submit" --cpus 1 --tasks 2 "$sweep" 4 results | tail -n 1)
+[ "$(wait_job "$array3")" = COMPLETED ] || fail "shard 2 rerun: $(job_state "$array3")"
 [ "$(wait_job "$merge3")" = COMPLETED ] || fail "second merge: $(job_state "$merge3")"
 "$fingerbench" export "results/$name.sqlite" --csv remerged.csv
 compare_exports merged.csv remerged.csv
 
-step "6. a requeued task keeps its first attempt's log"
+step "7. a requeued task keeps its first attempt's log"
 scontrol requeue "${array}_2"
 log="results/$name-logs/fingerbench-sweep-${array}_2.out"
 wait_for "$timeout" grep -q "attempt 2," "$log" || fail "the requeued task did not start again"
