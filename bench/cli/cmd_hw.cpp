@@ -172,7 +172,7 @@ int hw_run(int argc, char** argv) {
   add_bus_options(p);
   p.option("--trajectory", "FILE", "trajectory CSV (F1,F2,F3,SPREAD counts)", Required::Yes);
   p.option("--thresholds", "FILE", "thresholds file (YAML)", Required::Yes);
-  p.option("--policy", "NAME", "policy to run", std::string("paper"));
+  p.option("--policy", "NAME", "policy to run (fingerbench list policies)", std::string("paper"));
   p.option("--safe", "ACTION", "at the end: hold (position, safe torque) or idle",
            std::string("hold"));
   p.option("--timeout", "S", "task timeout in seconds", std::string("600"));
@@ -280,7 +280,7 @@ int hw_replay(int argc, char** argv) {
               "trajectory and feed them through a policy offline.");
   p.positional("LOG", "candump log ((SEC.USEC) IFACE ID#DATA)");
   p.option("--thresholds", "FILE", "thresholds file (YAML)", Required::Yes);
-  p.option("--policy", "NAME", "policy to run", std::string("paper"));
+  p.option("--policy", "NAME", "policy to run (fingerbench list policies)", std::string("paper"));
   p.option("--trajectory", "FILE", "trajectory CSV instead of the targets found in the log");
   const Args args = p.parse(argc, argv);
   const std::string path = args.get("LOG");

@@ -90,7 +90,8 @@ int run_learn(int argc, char** argv) {
               "4).");
   p.option("--object", "NAME", "catalogue object", Required::Yes);
   p.option("--scenario", "NAME", "base scenario (name or path)", "default");
-  p.option("--policy", "NAME", "policy the thresholds are learned for", "paper");
+  p.option("--policy", "NAME", "policy the thresholds are learned for (fingerbench list policies)",
+           "paper");
   p.option("--trials-per-set", "N", "trials per set (0 = manipulations x seeds)", "0");
   p.option("--seeds", "LIST", "comma-separated seeds of the set's trials", "0,1");
   p.option("--slip-tolerance-mm", "MM", "slip above this fails a trial", "2");
@@ -98,7 +99,8 @@ int run_learn(int argc, char** argv) {
   p.option("--raise-factor", "F", "safety *= F after a failed set", "1.25");
   p.option("--max-raise-rounds", "N", "raised sets at most", "6");
   p.option("--lower-fraction", "FRACTION", "readjust lowered by this fraction of the band", "0.25");
-  p.repeated("--set", "KEY=VALUE", "override a scenario value for every trial");
+  p.repeated("--set", "KEY=VALUE",
+             "override a scenario value for every trial (fingerbench list keys)");
   p.option("--out", "FILE", "thresholds file to write (default thresholds/NAME.yaml)");
   p.flag("--stops-fail", "a stopped trial fails its set (the paper counts only slip and breaks)");
   p.flag("--quiet", "do not print one line per trial on stderr");

@@ -102,7 +102,8 @@ int run_replay(int argc, char** argv) {
       "limits are only recorded.");
   parser.positional("LOG", "tactile log (CSV: time_s[,seq],PAD[i]...)");
   parser.option("--thresholds", "FILE", "thresholds file (YAML)", Required::Yes);
-  parser.option("--policy", "NAME", "policy to run", std::string("paper"));
+  parser.option("--policy", "NAME", "policy to run (fingerbench list policies)",
+                std::string("paper"));
   parser.repeated("--set", "KEY=VALUE", "override a value of the thresholds file");
   parser.option("--waypoints", "N", "trajectory length [default: frames - 1]");
   parser.option("--trajectory", "FILE", "trajectory CSV (F1,F2,F3,SPREAD) instead of --waypoints");

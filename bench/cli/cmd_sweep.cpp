@@ -89,7 +89,8 @@ int run_sweep(int argc, char** argv) {
   p.flag("--resume", "continue DB if it exists: skip the trials it already holds");
   p.option("--shard", "K/N", "run only the K-th of N deterministic parts (cluster job arrays)",
            "1/1");
-  p.repeated("--set", "KEY=VALUE", "override a scenario value in every trial");
+  p.repeated("--set", "KEY=VALUE",
+             "override a scenario value in every trial (fingerbench list keys)");
   p.option("--report", "DIR", "write the report of DB to DIR afterwards");
   p.flag("--stop-on-error", "stop at the first trial that throws (default: store it as 'error')");
   p.flag("--no-stop-quality",
