@@ -28,3 +28,6 @@ add_subdirectory(slurm)
 
 # The install test (cmake --install into a temporary prefix); label install.
 add_subdirectory(install)
+
+# Tests of cmake/*.cmake scripts (the build-time git revision); label cmake.
+add_subdirectory(cmake)
