@@ -22,3 +22,12 @@ endforeach()
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/qemu/CMakeLists.txt)
   add_subdirectory(qemu)
 endif()
+
+# The Slurm test (a real munged, slurmctld and slurmd on localhost); label slurm.
+add_subdirectory(slurm)
+
+# The install test (cmake --install into a temporary prefix); label install.
+add_subdirectory(install)
+
+# Tests of cmake/*.cmake scripts (the build-time git revision); label cmake.
+add_subdirectory(cmake)
