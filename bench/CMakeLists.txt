@@ -17,3 +17,14 @@ foreach(src ${FB_BENCHMARKS})
   add_executable(bench_${name} ${src})
   target_link_libraries(bench_${name} PRIVATE fb_${module} benchmark::benchmark fingerbench_options)
 endforeach()
+
+# The replay page inlines three.js from Debian's libjs-three (never a CDN); the directory is
+# found here and can be overridden at run time with FINGERBENCH_THREE_DIR.
+find_path(FINGERBENCH_THREE_DIR three.min.js PATHS /usr/share/javascript/three NO_DEFAULT_PATH)
+if(NOT FINGERBENCH_THREE_DIR)
+  message(STATUS "libjs-three not found: `fingerbench view` needs FINGERBENCH_THREE_DIR at run time")
+  set(FINGERBENCH_THREE_DIR_VALUE /usr/share/javascript/three)
+else()
+  set(FINGERBENCH_THREE_DIR_VALUE ${FINGERBENCH_THREE_DIR})
+endif()
+target_compile_definitions(fb_bench PRIVATE FINGERBENCH_THREE_DIR="${FINGERBENCH_THREE_DIR_VALUE}")

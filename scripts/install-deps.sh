@@ -14,6 +14,9 @@ PACKAGES=(
   libgtest-dev libbenchmark-dev
   # plots of results
   python3-matplotlib
+  # the 3-D replay page (three.js, inlined by `fingerbench view`) and its browser test (headless
+  # Chromium, screenshots read with PIL)
+  libjs-three chromium python3-pil
   # libFuzzer
   clang
   # the kernel-CAN test: a guest kernel booted under QEMU with a busybox initramfs

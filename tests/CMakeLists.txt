@@ -22,3 +22,6 @@ endforeach()
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/qemu/CMakeLists.txt)
   add_subdirectory(qemu)
 endif()
+
+# The replay page rendered by a real browser; label browser.
+add_subdirectory(browser)

@@ -1,5 +1,6 @@
 // A whole `paper-cylinder` trial (close, lift, the paper policy over the long translation, hold)
-// through sim::run_trial, as a sweep runs it (no series). Counters per trial:
+// through sim::run_trial, as a sweep runs it (no series); /replay:1 also records the 3-D replay
+// (sim/replay.hpp) as `fingerbench run` does, whose cost is the difference. Counters per trial:
 //   sim_time_s      simulated time of the trial
 //   rtf_wall        real-time factor, simulated time / wall time (target >= 20 on one core)
 //   rtf_cpu         the same against this thread's CPU time (robust on a loaded machine)
@@ -14,6 +15,7 @@
 //   bench_sim_trial --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>
 
+#include <cstddef>
 #include <cstdint>
 #include <ctime>
 #include <exception>
@@ -37,8 +39,10 @@ void BM_PaperCylinderTrial(benchmark::State& state) {
   fb::sim::TrialRequest request;
   request.scenario = "paper-cylinder";
   request.record_series = false;
+  request.record_replay = state.range(0) != 0;
   double sim_s = 0.0, wall_s = 0.0, bullet_s = 0.0, cpu_s = 0.0, tactile_s = 0.0, planner_s = 0.0;
   std::string outcome;
+  std::size_t frames = 0;
   for (auto _ : state) {
     const double cpu0 = thread_cpu_s();
     fb::sim::TrialResult r;
@@ -55,6 +59,7 @@ void BM_PaperCylinderTrial(benchmark::State& state) {
     tactile_s += r.tactile_wall_s;
     planner_s += r.planner_wall_s;
     outcome = fb::sim::to_string(r.outcome);
+    frames = r.replay.frame_count();
     benchmark::DoNotOptimize(r.metrics.slip_mm);
   }
   if (state.error_occurred()) return;
@@ -70,9 +75,15 @@ void BM_PaperCylinderTrial(benchmark::State& state) {
   state.counters["overhead_pct"] = 100.0 * (wall_s - bullet_s) / bullet_s;
   state.counters["tactile_share"] = tactile_s / wall_s;
   state.counters["planner_share"] = planner_s / wall_s;
+  state.counters["replay_frames"] = static_cast<double>(frames);
   state.SetLabel(outcome);
 }
-BENCHMARK(BM_PaperCylinderTrial)->Unit(benchmark::kMillisecond)->Iterations(2);
+BENCHMARK(BM_PaperCylinderTrial)
+    ->ArgName("replay")
+    ->Arg(0)
+    ->Arg(1)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(2);
 
 // One physics step of each paper scenario as its trial steps it, with the hand holding the
 // object after the trial's own close and lift (the task phase about to start): Scene::step with

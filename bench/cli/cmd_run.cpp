@@ -7,6 +7,7 @@
 
 #include "args.hpp"
 #include "commands.hpp"
+#include "fingerbench/bench/replay_page.hpp"
 #include "fingerbench/bench/subprocess.hpp"
 #include "fingerbench/bench/trial_folder.hpp"
 #include "fingerbench/sim/trial.hpp"
@@ -32,7 +33,11 @@ int run_run(int argc, char** argv) {
   p.option("--seed", "N", "seed of the sensor noise and planner errors", "0");
   p.option("--out", "DIR", "output folder", Required::Yes);
   p.flag("--no-figure", "do not plot figure.png");
-  p.epilog("Writes DIR/series.csv, DIR/summary.json and DIR/figure.png.\n");
+  p.flag("--no-replay", "do not record replay.bin (the 3-D replay)");
+  p.flag("--view", "also write DIR/replay.html, the 3-D replay page (fingerbench view)");
+  p.epilog(
+      "Writes DIR/series.csv, DIR/summary.json, DIR/replay.bin and DIR/figure.png\n"
+      "(and DIR/replay.html with --view).\n");
   const Args args = p.parse(argc, argv);
   const auto scenario = args.find("--scenario");
   const auto object = args.find("--object");
@@ -48,6 +53,9 @@ int run_run(int argc, char** argv) {
   if (seed < 0) throw UsageError("--seed must be >= 0");
   request.seed = static_cast<std::uint64_t>(seed);
   request.record_series = true;
+  request.record_replay = !args.flag("--no-replay");
+  if (args.flag("--view") && !request.record_replay)
+    throw UsageError("fingerbench run: --view needs the replay (drop --no-replay)");
 
   const sim::TrialResult result = sim::run_trial(request);
   const std::filesystem::path out = args.get("--out");
@@ -67,6 +75,8 @@ int run_run(int argc, char** argv) {
             {"/usr/bin/python3", bench::default_figure6_script().string(), out.string()}) != 0)
       std::cerr << "fingerbench run: warning: figure.png not written (python3-matplotlib?)\n";
   }
+  if (args.flag("--view"))
+    std::cout << "  replay page: " << bench::write_replay_page(out).string() << "\n";
   return 0;
 }
 

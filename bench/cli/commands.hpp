@@ -21,5 +21,6 @@ int run_loop_timing(int argc, char** argv);
 int run_learn(int argc, char** argv);     // cmd_learn.cpp
 int run_hand_emu(int argc, char** argv);  // cmd_hand_emu.cpp
 int run_validate(int argc, char** argv);  // cmd_validate.cpp
+int run_view(int argc, char** argv);      // cmd_view.cpp
 
 }  // namespace fingerbench::cli

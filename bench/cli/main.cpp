@@ -36,6 +36,8 @@ constexpr Subcommand kSubcommands[] = {
      run_hand_emu},
     {"validate", "measure the simulator against physics and the paper (the fidelity suite)",
      run_validate},
+    {"view", "write a trial's 3-D replay page (hand, object, tactile pads) for a browser",
+     run_view},
 };
 
 void print_help(std::ostream& out) {

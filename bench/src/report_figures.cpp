@@ -10,6 +10,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "fingerbench/bench/replay_page.hpp"
 #include "fingerbench/bench/results_store.hpp"
 #include "fingerbench/bench/subprocess.hpp"
 #include "fingerbench/bench/sweep_plan.hpp"
@@ -299,6 +300,7 @@ std::vector<Figure> write_figures(const std::filesystem::path& db_path,
         p.rerun = reruns.size();
         reruns.push_back({stored_request(db, c.trial_index), std::nullopt, {}});
         reruns.back().request.record_series = true;
+        reruns.back().request.record_replay = true;  // the 3-D replay page beside the figure
       }
       pending.push_back(std::move(p));
     } catch (const std::exception& e) {
@@ -338,6 +340,7 @@ std::vector<Figure> write_figures(const std::filesystem::path& db_path,
     const auto folder = out_dir / "figures" / ("trial-" + std::to_string(index));
     std::filesystem::remove(folder / "figure.png");
     write_trial_folder(folder, *p.result);
+    const std::string replay = write_figure_replay(folder);
     command.push_back(folder.string());
     f.file = "figures/trial-" + std::to_string(index) + "/figure.png";
     f.title = "Trial " + std::to_string(index) + ": " + p.stored.policy + ", " + p.stored.object +
@@ -346,7 +349,8 @@ std::vector<Figure> write_figures(const std::filesystem::path& db_path,
     f.caption = (p.choice.why == "chosen" ? std::string("Chosen trial") : "The " + p.choice.why) +
                 " (seed " + std::to_string(p.stored.seed) + (params.empty() ? "" : ", " + params) +
                 "). " + (p.stored.stop.empty() ? "" : "Its " + p.stored.stop + ". ") +
-                "Series: " + source + ". Files: series.csv and summary.json beside the figure.";
+                "Series: " + source + ". Files: series.csv and summary.json beside the figure." +
+                replay;
     figures.push_back(std::move(f));
   }
   if (figures.empty()) return figures;

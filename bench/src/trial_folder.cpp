@@ -5,6 +5,7 @@
 #include <iomanip>
 #include <sstream>
 
+#include "fingerbench/bench/replay_file.hpp"
 #include "fingerbench/io/files.hpp"
 
 namespace fingerbench::bench {
@@ -53,6 +54,11 @@ void write_trial_folder(const std::filesystem::path& dir, const sim::TrialResult
   std::filesystem::create_directories(dir);
   io::write_text_file_atomically(dir / "series.csv", series_csv(result));
   io::write_text_file_atomically(dir / "summary.json", sim::summary_json(result).dump(2) + "\n");
+  // A folder re-used without a replay must not keep an older trial's.
+  if (result.replay.empty())
+    std::filesystem::remove(dir / "replay.bin");
+  else
+    io::write_text_file_atomically(dir / "replay.bin", encode_replay(result));
 }
 
 std::filesystem::path default_figure6_script() {

@@ -15,6 +15,7 @@
 #include <string>
 
 #include "bullet_eigen.hpp"
+#include "fingerbench/sim/hand_shapes.hpp"
 #include "fingerbench/sim/world.hpp"
 
 namespace fingerbench::sim {
@@ -38,20 +39,6 @@ constexpr double kCountsPerRadProximal =
 Eigen::Vector3d box_inertia(double mass, const Eigen::Vector3d& full) {
   const Eigen::Vector3d s = full.cwiseProduct(full);
   return mass / 12.0 * Eigen::Vector3d(s.y() + s.z(), s.x() + s.z(), s.x() + s.y());
-}
-
-Eigen::Vector3d proximal_box(const kin::HandGeometry& g) {
-  return {g.a2_m, g.proximal_thickness_m, g.link_width_m};
-}
-Eigen::Vector3d distal_box(const kin::HandGeometry& g) {
-  return {g.a3_m, g.distal_thickness_m, g.link_width_m};
-}
-Eigen::Vector3d knuckle_box(const kin::HandGeometry& g) {
-  return {g.a1_m, g.link_width_m, g.link_width_m};
-}
-// The palm as a box from its base (z = 0) to its surface.
-Eigen::Vector3d palm_box(const kin::HandGeometry& g) {
-  return {2.0 * g.palm_half_extent_m, 2.0 * g.palm_half_extent_m, g.palm_surface_z_m};
 }
 
 // The joint axis of `link` in its own frame, from the kinematics: perturb the joint variable
@@ -259,7 +246,7 @@ void HandBody::build(World& world) {
                       btVector3(0, 1, 0), zero, zero, true);
   const Eigen::Matrix3d mount_r = config_.mount.linear();
   com_offset_[kPalm] = m.palm_com_m;
-  mb_->setupPrismatic(kPalm, m.palm_kg, to_bt(box_inertia(m.palm_kg, palm_box(g))), kWristY,
+  mb_->setupPrismatic(kPalm, m.palm_kg, to_bt(box_inertia(m.palm_kg, palm_box(g).size)), kWristY,
                       to_bt_quat(mount_r.transpose()),
                       to_bt(Eigen::Vector3d(mount_r.transpose() * Eigen::Vector3d::UnitZ())), zero,
                       to_bt(m.palm_com_m), true);
@@ -288,14 +275,14 @@ void HandBody::build(World& world) {
   for (int f = 1; f <= core::kFingerCount; ++f) {
     Parent parent = palm;
     if (knuckle_link(f) >= 0) {
-      parent = setup(knuckle_link(f), m.knuckle_kg, knuckle_box(g), parent,
+      parent = setup(knuckle_link(f), m.knuckle_kg, knuckle_box(g).size, parent,
                      kin::link_pose(g, f, kin::Link::Knuckle, q0),
                      joint_axis(g, f, kin::Link::Knuckle, perturb_spread));
     }
-    parent = setup(proximal_link(f), m.proximal_kg, proximal_box(g), parent,
+    parent = setup(proximal_link(f), m.proximal_kg, proximal_box(g).size, parent,
                    kin::link_pose(g, f, kin::Link::Proximal, q0),
                    joint_axis(g, f, kin::Link::Proximal, perturb_proximal));
-    setup(distal_link(f), m.distal_kg, distal_box(g), parent,
+    setup(distal_link(f), m.distal_kg, distal_box(g).size, parent,
           kin::link_pose(g, f, kin::Link::Distal, q0),
           joint_axis(g, f, kin::Link::Distal, perturb_distal));
   }
@@ -321,14 +308,14 @@ void HandBody::build(World& world) {
     btTransform child = btTransform::getIdentity();
     child.setOrigin(
         to_bt(Eigen::Vector3d(Eigen::Vector3d(0.0, 0.0, 0.5 * g.palm_surface_z_m) - m.palm_com_m)));
-    palm_shape->addChildShape(child, box_shape(palm_box(g)));
+    palm_shape->addChildShape(child, box_shape(palm_box(g).size));
     shapes_.push_back(std::move(palm_shape));
     add_collider(world, kPalm, shapes_.back().get(), true);
   }
   for (int f = 1; f <= core::kFingerCount; ++f) {
     if (knuckle_link(f) >= 0) add_collider(world, knuckle_link(f), dot, false);
-    add_collider(world, proximal_link(f), box_shape(proximal_box(g)), true);
-    add_collider(world, distal_link(f), box_shape(distal_box(g)), true);
+    add_collider(world, proximal_link(f), box_shape(proximal_box(g).size), true);
+    add_collider(world, distal_link(f), box_shape(distal_box(g).size), true);
   }
   btAlignedObjectArray<btQuaternion> scratch_q;
   btAlignedObjectArray<btVector3> scratch_v;

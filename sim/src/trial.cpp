@@ -178,7 +178,8 @@ TrialResult run_trial(const TrialRequest& request) {
   sim_hand_config.tactile_rate_hz = s.task.tactile_rate_hz;
   SimHand hand(scene, sim_hand_config);
   SimClock clock(scene);
-  TrialRecorder recorder(scene, hand, request.record_series, s.task.tactile_rate_hz);
+  TrialRecorder recorder(scene, hand, request.record_series, s.task.tactile_rate_hz,
+                         request.record_replay);
 
   // 1. Pre-shape the spread with the fingers open, then close as a BH8-280 does (towards CT): each
   //    finger stalls on the object at its torque limit, wherever the object settles.
@@ -361,6 +362,7 @@ TrialResult run_trial(const TrialRequest& request) {
   r.planner_wall_s = planner_wall_s;
   r.events = recorder.take_events();
   r.series = recorder.take_series();
+  r.replay = recorder.take_replay();
   r.wall_time_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   return r;

@@ -5,8 +5,10 @@
 
 namespace fingerbench::sim {
 
-TrialRecorder::TrialRecorder(Scene& scene, SimHand& hand, bool record_series, double rate_hz)
+TrialRecorder::TrialRecorder(Scene& scene, SimHand& hand, bool record_series, double rate_hz,
+                             bool record_replay)
     : scene_(scene), hand_(hand), record_series_(record_series), period_s_(1.0 / rate_hz) {
+  if (record_replay) replay_.emplace(scene, hand, rate_hz);
   events_.reserve(1 << 14);
   if (record_series_) series_.reserve(1 << 13);
   min_kpa_.fill(std::numeric_limits<double>::infinity());
@@ -52,6 +54,10 @@ void TrialRecorder::sample() {
       if (touching_[i] && !now) ++breaks_[i];
       touching_[i] = now;
     }
+  }
+  if (replay_) {
+    const auto phase = std::find(kReplayPhases.begin(), kReplayPhases.end(), phase_);
+    replay_->sample(scene_.time_s(), static_cast<std::size_t>(phase - kReplayPhases.begin()));
   }
   if (!record_series_) return;
   SeriesSample s;

@@ -103,7 +103,7 @@ TEST(StopQuality, OnlyStopsOfPoliciesWithAStopFreeVariantAreEvaluated) {
   TrialResult completed;  // no trial is run for these: the request is never looked at
   completed.policy = "paper";
   completed.outcome = TrialOutcome::Completed;
-  const TrialRequest unused{"no-such-scenario", {}, 0, false, {}};
+  const TrialRequest unused{"no-such-scenario", {}, 0, false, false, {}};
   EXPECT_FALSE(evaluate_stop(unused, completed).evaluated);
   TrialResult rebaseline_stop = completed;
   rebaseline_stop.policy = "rebaseline";

@@ -15,7 +15,8 @@ namespace fingerbench::bench {
 // sim::HandContactForces::cone_use).
 std::string series_csv(const sim::TrialResult& result);
 
-// Writes DIR/series.csv and DIR/summary.json (each atomically), creating DIR.
+// Writes DIR/series.csv, DIR/summary.json and, when the trial recorded one, DIR/replay.bin
+// (replay_file.hpp), each atomically, creating DIR.
 void write_trial_folder(const std::filesystem::path& dir, const sim::TrialResult& result);
 
 // results/plots/figure6.py under $FINGERBENCH_DATA_DIR if set, else under the source tree.

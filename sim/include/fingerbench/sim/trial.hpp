@@ -17,6 +17,7 @@
 #include "fingerbench/core/task_loop.hpp"
 #include "fingerbench/core/types.hpp"
 #include "fingerbench/core/waypoints.hpp"
+#include "fingerbench/sim/replay.hpp"
 
 namespace fingerbench::sim {
 
@@ -75,6 +76,7 @@ struct TrialResult {
   double planner_wall_s = 0.0;       // default set-up, nominal grasp, the plan (during the task)
   std::vector<SeriesSample> series;  // filled when requested
   std::vector<core::Event> events;   // every decision event
+  ReplayRecording replay;            // filled when requested (TrialRequest::record_replay)
 };
 
 nlohmann::json summary_json(const TrialResult& r);  // the summary.json document
@@ -109,6 +111,9 @@ struct TrialRequest {
   std::vector<std::pair<std::string, std::string>> overrides;
   std::uint64_t seed = 0;
   bool record_series = false;
+  // The 3-D replay (replay.hpp) at the tactile rate: link, object and inner-mass poses, every
+  // tactel's pressure. Does not change the trial.
+  bool record_replay = false;
   // Optional: runs the task phase instead of run_task_phase_simulated (`fingerbench loop-timing`
   // paces it in real time, benchmarks time the grasp's physics steps). Empty = the normal trial.
   std::function<TaskPhaseResult(TaskPhase&)> task_driver;

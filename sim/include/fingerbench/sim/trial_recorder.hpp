@@ -3,11 +3,13 @@
 // counts, per-finger maximum pressure, object pose, phase) when asked for, and the ground-truth
 // tallies behind the metrics (contact breaks, pressure extremes during the task).
 #include <cstddef>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "fingerbench/core/events.hpp"
 #include "fingerbench/core/task_loop.hpp"
+#include "fingerbench/sim/replay.hpp"
 #include "fingerbench/sim/scene.hpp"
 #include "fingerbench/sim/sim_hand.hpp"
 #include "fingerbench/sim/trial.hpp"
@@ -16,8 +18,10 @@ namespace fingerbench::sim {
 
 class TrialRecorder final : public core::EventSink {
  public:
-  // Samples at rate_hz on the scene's step hook; series rows are kept only when record_series.
-  TrialRecorder(Scene& scene, SimHand& hand, bool record_series, double rate_hz);
+  // Samples at rate_hz on the scene's step hook; series rows are kept only when record_series,
+  // replay frames (replay.hpp) only when record_replay.
+  TrialRecorder(Scene& scene, SimHand& hand, bool record_series, double rate_hz,
+                bool record_replay = false);
   ~TrialRecorder() override;
   TrialRecorder(const TrialRecorder&) = delete;
   TrialRecorder& operator=(const TrialRecorder&) = delete;
@@ -31,6 +35,7 @@ class TrialRecorder final : public core::EventSink {
 
   std::vector<core::Event> take_events() { return std::move(events_); }
   std::vector<SeriesSample> take_series() { return std::move(series_); }
+  ReplayRecording take_replay() { return replay_ ? replay_->take() : ReplayRecording{}; }
 
  private:
   void sample();
@@ -42,6 +47,7 @@ class TrialRecorder final : public core::EventSink {
   double next_sample_s_ = 0.0;
   std::size_t listener_ = 0;
   std::string phase_ = "close";
+  std::optional<ReplayRecorder> replay_;
   bool counting_ = false;
   std::vector<core::Event> events_;
   std::vector<SeriesSample> series_;
