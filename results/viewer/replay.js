@@ -69,7 +69,8 @@
   }
   const t0 = N > 0 ? times[0] : 0;
   const t1 = N > 0 ? times[N - 1] : 1;
-  function frameAt(t) {  // the last frame at or before t
+  function frameAt(t) {  // the last frame at or before t (float32 times: a little slack)
+    t += 1e-4;
     let lo = 0, hi = N - 1;
     if (t <= times[0]) return 0;
     while (lo < hi) {
@@ -351,8 +352,10 @@
         ctx.moveTo(x - 5, yy + 5); ctx.lineTo(x + 5, yy - 5);
         ctx.stroke();
         ctx.fillStyle = '#d00';
-        ctx.textAlign = 'left';
-        ctx.fillText('stop F' + e.finger + ': ' + e.reason, x + 6, yy - 8);
+        const label = 'stop F' + e.finger + ': ' + e.reason;
+        const right = x + 6 + ctx.measureText(label).width > w - plotFrame.right;
+        ctx.textAlign = right ? 'right' : 'left';
+        ctx.fillText(label, right ? x - 6 : x + 6, yy - 8);
       }
     });
     ctx.fillStyle = '#333';
@@ -402,10 +405,11 @@
         ctx.lineWidth = 2;
         ctx.beginPath(); ctx.moveTo(x, 0); ctx.lineTo(x, h); ctx.stroke();
         ctx.fillStyle = ctx.strokeStyle;
-        ctx.textAlign = 'left';
-        ctx.textBaseline = 'top';
-        ctx.fillText(e.action === 'stop' ? 'stop F' + e.finger + ' ' + e.reason : 'complete',
-                     x + 3, 1);
+        const label = e.action === 'stop' ? 'stop F' + e.finger + ' ' + e.reason : 'complete';
+        const right = x + 3 + ctx.measureText(label).width > w - plotFrame.right;
+        ctx.textAlign = right ? 'right' : 'left';
+        ctx.textBaseline = 'bottom';
+        ctx.fillText(label, right ? x - 3 : x + 3, h - 1);
       } else if (e.finger >= 1) {
         ctx.strokeStyle = FINGER_COLOURS[e.finger - 1];
         ctx.lineWidth = 1.5;
