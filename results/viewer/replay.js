@@ -285,6 +285,10 @@
     ctx.textAlign = 'center';
     ctx.fillText(label, 0, 0);
     ctx.restore();
+    ctx.save();  // lines stay inside their panel
+    ctx.beginPath();
+    ctx.rect(plotFrame.left, top, w - plotFrame.left - plotFrame.right, h);
+    ctx.clip();
     phaseStarts.forEach(function (p) {
       ctx.strokeStyle = '#bbb';
       ctx.beginPath();
@@ -303,6 +307,7 @@
       }
       ctx.stroke();
     });
+    ctx.restore();
     return y;
   }
   function drawPlot() {
@@ -316,6 +321,10 @@
               'motor counts');
     let pmax = 10;
     fingerMax.forEach(function (s) { s.forEach(function (v) { if (v > pmax) pmax = v; }); });
+    Object.keys(trial.thresholds || {}).forEach(function (k) {  // the thresholds stay in view
+      const t = trial.thresholds[k];
+      if (t && t.readjust_kpa > pmax) pmax = t.readjust_kpa;
+    });
     pmax = Math.min(PMAX, Math.ceil(pmax / 10) * 10);
     const top2 = plotFrame.top + panelH + plotFrame.gap;
     const y2 = drawPanel(ctx, w, top2, panelH, fingerMax, 0, pmax, 'max pressure (kPa)',

@@ -124,11 +124,11 @@ TrialRecord run_trial_with_sse2_libm(const std::filesystem::path& exe,
     throw std::runtime_error("no fingerbench executable (CheckContext::self_exe) for the SSE2 run");
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
-  std::vector<std::string> args{exe.string(), "run",
-                                "--scenario", request.scenario,
-                                "--seed",     std::to_string(request.seed),
-                                "--out",      (dir / "trial").string(),
-                                "--no-figure"};
+  std::vector<std::string> args{exe.string(),  "run",
+                                "--scenario",  request.scenario,
+                                "--seed",      std::to_string(request.seed),
+                                "--out",       (dir / "trial").string(),
+                                "--no-figure", "--no-replay"};
   for (const auto& [key, value] : request.overrides) {
     args.emplace_back("--set");
     args.push_back(key + "=" + value);
