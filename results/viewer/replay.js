@@ -2,8 +2,9 @@
 // trial's replay.bin (bench/include/fingerbench/bench/replay_file.hpp) with three.js: the hand's
 // link boxes, the object's primitives, the table, and each tactel's pressure as a colour on its
 // pad; a timeline with the phases and decisions, and the Figure-6 plot with a cursor.
-// URL: #t=SECONDS starts paused at that time; &play=1 plays from there; &probe=1 writes what was
-// drawn where (screen positions of the object, palm and pads) into #probe for the browser test.
+// URL: #t=SECONDS starts paused at that time; &play=1 plays from there; &view=front|back|top
+// picks the viewpoint; &probe=1 writes what was drawn where (screen positions of the object, palm
+// and pads, the load time) into #probe for the browser test.
 (function () {
   'use strict';
   const startMs = performance.now();
@@ -236,7 +237,19 @@
     return 0;
   })();
   const focus = new THREE.Vector3().fromArray(poseOf(taskFrame, 'object'));
-  camera.position.copy(focus).add(new THREE.Vector3(0.24, -0.40, 0.20));
+  // Three viewpoints (the #view select): oblique from -y, from +y (the other side of the grasp),
+  // and from above.
+  const VIEWS = { front: [0.24, -0.40, 0.20], back: [-0.24, 0.40, 0.20], top: [0.0, -0.02, 0.50] };
+  function lookFrom(name) {
+    camera.position.copy(focus).add(new THREE.Vector3().fromArray(VIEWS[name] || VIEWS.front));
+    camera.lookAt(focus);
+    if (controls) {
+      controls.target.copy(focus);
+      controls.update();
+    }
+    requestRender();
+  }
+  camera.position.copy(focus).add(new THREE.Vector3().fromArray(VIEWS.front));
   camera.lookAt(focus);
   let controls = null;
   if (renderer && THREE.OrbitControls) {
@@ -555,6 +568,9 @@
   }
 
   playButton.addEventListener('click', function () { setPlaying(!playing); });
+  document.getElementById('view').addEventListener('change', function (ev) {
+    lookFrom(ev.target.value);
+  });
   scrub.addEventListener('input', function () {
     setPlaying(false);
     seek(times[parseInt(scrub.value, 10)]);
@@ -583,6 +599,10 @@
     const t = parseFloat(params.get('t'));
     if (!isFinite(t)) window.fbReport('#t=' + params.get('t') + ': not a number of seconds');
     else seek(t);
+  }
+  if (params.has('view')) {
+    document.getElementById('view').value = params.get('view');
+    lookFrom(params.get('view'));
   }
   let loadMs = null;
   render();
