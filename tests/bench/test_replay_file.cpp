@@ -144,3 +144,16 @@ TEST(ReplayPage, NamesAMissingThreeJs) {
   unsetenv("FINGERBENCH_THREE_DIR");
   EXPECT_FALSE(std::filesystem::exists(dir / "replay.html"));
 }
+
+TEST(ReplayPage, TheReportsHookWritesThePageOnlyForAFolderWithAReplay) {
+  const auto with = temp_dir("hook-with");
+  fb::bench::write_trial_folder(with, small_trial());
+  EXPECT_NE(fb::bench::write_figure_replay(with).find("replay.html"), std::string::npos);
+  EXPECT_TRUE(std::filesystem::exists(with / "replay.html"));
+  const auto without = temp_dir("hook-without");
+  fb::sim::TrialResult no_replay = small_trial();
+  no_replay.replay = {};
+  fb::bench::write_trial_folder(without, no_replay);
+  EXPECT_EQ(fb::bench::write_figure_replay(without), "");
+  EXPECT_FALSE(std::filesystem::exists(without / "replay.html"));
+}

@@ -128,6 +128,7 @@ TEST_F(ReportFigures, RerunsUseTheStoredRequestAndFlagADifferentResult) {
   options.trials = {stop, completed, 99999};
   options.rerun = [](const sim::TrialRequest& r) {
     EXPECT_TRUE(r.record_series);
+    EXPECT_TRUE(r.record_replay);  // the 3-D replay page beside the figure
     return fb::fake_trial(r);
   };
   std::string warning;
