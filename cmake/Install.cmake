@@ -13,5 +13,7 @@ install(DIRECTORY sweeps/ DESTINATION ${FB_DATA}/sweeps FILES_MATCHING PATTERN "
 install(DIRECTORY results/plots/ DESTINATION ${FB_DATA}/results/plots FILES_MATCHING PATTERN "*.py")
 install(DIRECTORY results/report/ DESTINATION ${FB_DATA}/results/report
         FILES_MATCHING PATTERN "*.py" PATTERN "*.js" PATTERN "*.css")
+install(DIRECTORY results/viewer/ DESTINATION ${FB_DATA}/results/viewer
+        FILES_MATCHING PATTERN "*.html" PATTERN "*.js")
 install(FILES bench/cli/fingerbench-completion.bash
         DESTINATION ${CMAKE_INSTALL_DATADIR}/bash-completion/completions RENAME fingerbench)

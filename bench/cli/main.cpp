@@ -40,6 +40,8 @@ constexpr Subcommand kSubcommands[] = {
      run_validate},
     {"list", "list the policies, objects, scenarios or --set keys, a line of description each",
      run_list},
+    {"view", "write a trial's 3-D replay page (hand, object, tactile pads) for a browser",
+     run_view},
 };
 
 void print_help(std::ostream& out) {

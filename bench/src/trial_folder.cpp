@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "fingerbench/bench/provenance.hpp"
+#include "fingerbench/bench/replay_file.hpp"
 #include "fingerbench/io/files.hpp"
 
 namespace fingerbench::bench {
@@ -58,6 +59,11 @@ void write_trial_folder(const std::filesystem::path& dir, const sim::TrialResult
   summary["build"] = {{"git_revision", build_git_revision()},
                       {"fingerbench_version", FINGERBENCH_VERSION}};
   io::write_text_file_atomically(dir / "summary.json", summary.dump(2) + "\n");
+  // A folder re-used without a replay must not keep an older trial's.
+  if (result.replay.empty())
+    std::filesystem::remove(dir / "replay.bin");
+  else
+    io::write_text_file_atomically(dir / "replay.bin", encode_replay(result));
 }
 
 std::filesystem::path default_figure6_script() {

@@ -42,6 +42,8 @@ assert source.startswith(data + "/scenarios/"), f"scenario read from {source}, n
 assert summary["build"]["git_revision"], "no build revision in summary.json"
 PY
 [ -s trial/figure.png ] || fail "no figure.png: the installed figure6.py was not found or failed"
+"$fb" view trial --out trial/replay.html >/dev/null || fail "view: the installed viewer assets"
+grep -q "replay" trial/replay.html || fail "view wrote no page"
 "$fb" run --scenario paper-cylinder --set thresholds_file=thresholds/tin.yaml \
   --set 'path.translate_m=[0, 0, 0.002]' --no-figure --out trial2 >/dev/null ||
   fail "thresholds/tin.yaml not found in the installed data"
