@@ -5,7 +5,7 @@ fingerbench_module(fb_bench PUBLIC_DEPS fb_core fb_io fb_objects fb_sim fb_hw SQ
 file(GLOB FB_CLI_SOURCES CONFIGURE_DEPENDS cli/*.cpp)
 add_executable(fingerbench ${FB_CLI_SOURCES})
 target_include_directories(fingerbench PRIVATE cli)
-target_link_libraries(fingerbench PRIVATE fb_bench fb_validate fingerbench_options)
+target_link_libraries(fingerbench PRIVATE fb_bench fb_validate fb_emu fingerbench_options)
 target_compile_definitions(fingerbench PRIVATE FINGERBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                            FINGERBENCH_VERSION="${PROJECT_VERSION}")
 

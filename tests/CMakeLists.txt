@@ -1,6 +1,6 @@
 # One GoogleTest executable per module folder: tests/<module>/*.cpp -> test_<module>, linked
 # against that module's library only, so a module's tests build without the modules above it.
-foreach(module core io objects sim hw bench validate)
+foreach(module core io objects sim hw emu bench validate)
   file(GLOB sources CONFIGURE_DEPENDS ${module}/*.cpp)
   if(sources)
     add_executable(test_${module} ${sources})
@@ -10,13 +10,16 @@ foreach(module core io objects sim hw bench validate)
       FINGERBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
       FINGERBENCH_BINARY_DIR="${PROJECT_BINARY_DIR}")
     # Some tests drive the fingerbench executable end to end.
-    if(module MATCHES "^(io|sim|hw|bench|validate)$")
+    if(module MATCHES "^(io|sim|hw|emu|bench|validate)$")
       add_dependencies(test_${module} fingerbench)
     endif()
     gtest_discover_tests(test_${module} WORKING_DIRECTORY ${PROJECT_BINARY_DIR}
                          PROPERTIES LABELS ${module} DISCOVERY_TIMEOUT 60)
   endif()
 endforeach()
+
+# The hardware path links no physics library (hw/no_physics.cmake).
+include(hw/no_physics.cmake)
 
 # The kernel-CAN test (boots a kernel under qemu where the host has no CAN); label kernel-can.
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/qemu/CMakeLists.txt)

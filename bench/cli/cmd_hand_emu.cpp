@@ -4,7 +4,7 @@
 // the bus until Ctrl-C, stepping the physics to the bus time of every request. A host (`fingerbench
 // hw run|loop-timing --can IFACE`) then drives the simulated hand through the Puck protocol.
 //
-// The physics runs on its own thread (hw::BusTimeHandModel), so the pucks answer at once from the
+// The physics runs on its own thread (emu::BusTimeHandModel), so the pucks answer at once from the
 // last finished step. Nothing in the serving loop waits without a bound: each bus wait is at
 // most 10 ms, at most 64 frames are answered before the stop flag is checked again, and Ctrl-C
 // works from the start (see restore_default_stop_signals).
@@ -18,10 +18,10 @@
 #include "args.hpp"
 #include "commands.hpp"
 #include "fingerbench/core/waypoints.hpp"
-#include "fingerbench/hw/bus_time_hand_model.hpp"
+#include "fingerbench/emu/bus_time_hand_model.hpp"
+#include "fingerbench/emu/sim_hand_model.hpp"
 #include "fingerbench/hw/puck_emulator.hpp"
 #include "fingerbench/hw/rt_loop.hpp"
-#include "fingerbench/hw/sim_hand_model.hpp"
 #include "fingerbench/hw/socketcan_bus.hpp"
 #include "fingerbench/io/files.hpp"
 #include "fingerbench/io/thresholds_file.hpp"
@@ -139,7 +139,7 @@ class EmulatorServer {
 
   sim::TaskPhaseResult serve(sim::TaskPhase& phase) {
     if (!task_out_.empty()) write_task_files(task_out_, phase, thresholds_, policy_);
-    hw::SimHandModel model(phase.scene, phase.hand);
+    emu::SimHandModel model(phase.scene, phase.hand);
     const double sim_origin_s = phase.scene.time_s();
     const auto wall_origin = Clock::now();
     model.set_time_source([&] {
@@ -159,7 +159,7 @@ class EmulatorServer {
         std::fflush(stdout);
       }
     };
-    hw::BusTimeHandModel hand(model, after_step);
+    emu::BusTimeHandModel hand(model, after_step);
     hw::PuckEmulator emulator(hand);
     hw::SocketCanBus bus(iface_);
     emulator.set_bus_off_hook([&] {

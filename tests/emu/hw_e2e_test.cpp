@@ -9,11 +9,11 @@
 
 #include <gtest/gtest.h>
 
-#include "emulated_link.hpp"
-#include "fake_hand.hpp"
+#include "../hw/emulated_link.hpp"
+#include "../hw/fake_hand.hpp"
 #include "fingerbench/core/task_loop.hpp"
+#include "fingerbench/emu/sim_hand_model.hpp"
 #include "fingerbench/hw/barrett_hand.hpp"
-#include "fingerbench/hw/sim_hand_model.hpp"
 #include "fingerbench/sim/scene.hpp"
 #include "fingerbench/sim/sim_hand.hpp"
 #include "fingerbench/sim/trial.hpp"
@@ -21,6 +21,7 @@
 namespace fingerbench::hw {
 namespace {
 
+using emu::SimHandModel;
 using testing::EmulatedLink;
 using testing::Link;
 

@@ -1,4 +1,4 @@
-#include "fingerbench/hw/bus_time_hand_model.hpp"
+#include "fingerbench/emu/bus_time_hand_model.hpp"
 
 #include <sys/resource.h>
 #include <sys/syscall.h>
@@ -10,7 +10,7 @@
 #include <stdexcept>
 #include <string>
 
-namespace fingerbench::hw {
+namespace fingerbench::emu {
 namespace {
 
 // The longest sleep of the physics thread while it is ahead of the bus time.
@@ -116,7 +116,7 @@ std::int32_t BusTimeHandModel::joint_counts(int motor) {
   return snapshot_.joint_counts[index(motor)];
 }
 
-void BusTimeHandModel::pad_pressures_kpa(int motor, std::span<double, kCellsPerPad> out) {
+void BusTimeHandModel::pad_pressures_kpa(int motor, std::span<double, hw::kCellsPerPad> out) {
   const std::lock_guard lock(mutex_);
   const auto& pad = snapshot_.pads[index(motor)];
   std::copy(pad.begin(), pad.end(), out.begin());
@@ -131,4 +131,4 @@ void BusTimeHandModel::set_torque_limit_mt(int motor, std::int32_t mt) {
 void BusTimeHandModel::set_mode(int motor, int mode) { queue({Kind::Mode, motor, mode}); }
 void BusTimeHandModel::home(int motor) { queue({Kind::Home, motor, 0}); }
 
-}  // namespace fingerbench::hw
+}  // namespace fingerbench::emu

@@ -1,4 +1,4 @@
-#include "fingerbench/hw/sim_hand_model.hpp"
+#include "fingerbench/emu/sim_hand_model.hpp"
 
 #include <algorithm>
 #include <limits>
@@ -8,7 +8,7 @@
 #include "fingerbench/sim/scene.hpp"
 #include "fingerbench/sim/sim_hand.hpp"
 
-namespace fingerbench::hw {
+namespace fingerbench::emu {
 namespace {
 
 // Pad i is read through the puck of motor i: F1..F3 tips on the finger pucks, palm on the spread
@@ -17,7 +17,7 @@ void check_layout(const core::TactileLayout& layout) {
   const auto pads = layout.pads();
   bool ok = pads.size() == 4;
   for (std::size_t i = 0; ok && i < pads.size(); ++i) {
-    ok = pads[i].tactel_count() == kCellsPerPad &&
+    ok = pads[i].tactel_count() == hw::kCellsPerPad &&
          (i < 3 ? pads[i].finger == static_cast<int>(i) + 1 : pads[i].site == core::PadSite::Palm);
   }
   if (!ok)
@@ -72,7 +72,7 @@ std::int32_t SimHandModel::position_counts(int motor) {
   return hand_.positions()[static_cast<std::size_t>(motor)];
 }
 
-void SimHandModel::pad_pressures_kpa(int motor, std::span<double, kCellsPerPad> out) {
+void SimHandModel::pad_pressures_kpa(int motor, std::span<double, hw::kCellsPerPad> out) {
   check_motor(motor);
   const core::TactelRange r = hand_.tactile_layout().pad_range(static_cast<std::size_t>(motor));
   const std::vector<double>& p = hand_.tactile().pressures_kpa;
@@ -104,4 +104,4 @@ void SimHandModel::home(int motor) {
   ++homes_;
 }
 
-}  // namespace fingerbench::hw
+}  // namespace fingerbench::emu

@@ -19,11 +19,11 @@
 #include <thread>
 #include <vector>
 
-#include "fingerbench/hw/sim_hand_model.hpp"
+#include "fingerbench/emu/sim_hand_model.hpp"
 
-namespace fingerbench::hw {
+namespace fingerbench::emu {
 
-class BusTimeHandModel final : public EmulatedHandModel {
+class BusTimeHandModel final : public hw::EmulatedHandModel {
  public:
   // `model` must be in bus-time mode (a time source set) and outlive this object; only the
   // physics thread touches it until stop(). `after_step` runs on that thread after every step.
@@ -39,7 +39,7 @@ class BusTimeHandModel final : public EmulatedHandModel {
 
   std::int32_t position_counts(int motor) override;
   std::int32_t joint_counts(int motor) override;
-  void pad_pressures_kpa(int motor, std::span<double, kCellsPerPad> out) override;
+  void pad_pressures_kpa(int motor, std::span<double, hw::kCellsPerPad> out) override;
   void command_position(int motor, std::int32_t counts) override;
   void set_torque_limit_mt(int motor, std::int32_t mt) override;
   void set_mode(int motor, int mode) override;
@@ -55,7 +55,7 @@ class BusTimeHandModel final : public EmulatedHandModel {
   struct Snapshot {
     std::array<std::int32_t, 4> counts{};
     std::array<std::int32_t, 4> joint_counts{};
-    std::array<std::array<double, kCellsPerPad>, 4> pads{};
+    std::array<std::array<double, hw::kCellsPerPad>, 4> pads{};
   };
   void run();
   void publish();
@@ -73,4 +73,4 @@ class BusTimeHandModel final : public EmulatedHandModel {
   std::thread thread_;
 };
 
-}  // namespace fingerbench::hw
+}  // namespace fingerbench::emu

@@ -26,7 +26,7 @@ class Scene;
 class SimHand;
 }  // namespace fingerbench::sim
 
-namespace fingerbench::hw {
+namespace fingerbench::emu {
 
 struct SimHandModelConfig {
   std::int32_t ipnm = 20000;  // must equal the emulated pucks' IPNM (PuckEmulatorConfig::ipnm)
@@ -35,7 +35,7 @@ struct SimHandModelConfig {
   int max_steps_per_advance = 1;
 };
 
-class SimHandModel final : public EmulatedHandModel {
+class SimHandModel final : public hw::EmulatedHandModel {
  public:
   // `scene` and `hand` must outlive the model. Throws std::invalid_argument unless the hand's
   // tactile layout has the BH8-280's four 24-cell pads (pad i read through puck i) or ipnm <= 0.
@@ -54,7 +54,7 @@ class SimHandModel final : public EmulatedHandModel {
   double step_due_in_s() const;
 
   std::int32_t position_counts(int motor) override;
-  void pad_pressures_kpa(int motor, std::span<double, kCellsPerPad> out) override;
+  void pad_pressures_kpa(int motor, std::span<double, hw::kCellsPerPad> out) override;
   void command_position(int motor, std::int32_t counts) override;
   void set_torque_limit_mt(int motor, std::int32_t mt) override;
   void set_mode(int motor, int mode) override;
@@ -79,4 +79,4 @@ class SimHandModel final : public EmulatedHandModel {
   double lag_s_ = 0.0;
 };
 
-}  // namespace fingerbench::hw
+}  // namespace fingerbench::emu
