@@ -13,8 +13,10 @@ flags="-std=c++20 -g -O1 -fsanitize=fuzzer,address,undefined -fno-sanitize-recov
   -I$root/hw/include -I$root/core/include -I$root/io/include"
 common="$root/hw/src/can_bus.cpp $root/hw/src/decode_result.cpp $root/hw/src/puck_protocol.cpp
   $root/hw/src/tactile_protocol.cpp"
-# decode_can_log fills an io::TactileLog, which needs core's tactile layout.
-log_sources="$root/hw/src/candump.cpp $root/hw/src/can_log_replay.cpp $root/core/src/tactile.cpp"
+# decode_can_log fills an io::TactileLog, which needs core's tactile layout; the host marks name
+# core's faults.
+log_sources="$root/hw/src/candump.cpp $root/hw/src/can_log_replay.cpp $root/hw/src/cycle_decoder.cpp
+  $root/hw/src/host_marks.cpp $root/core/src/tactile.cpp $root/core/src/names.cpp"
 build() {
   name=$1; shift
   echo "building $name"

@@ -4,11 +4,15 @@
 // 30 Hz loop and the bus load.
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <memory>
 #include <string>
 #include <string_view>
+#include <vector>
+
+#include <nlohmann/json.hpp>
 
 #include "args.hpp"
 #include "commands.hpp"
@@ -20,10 +24,12 @@
 #include "fingerbench/hw/loopback_bus.hpp"
 #include "fingerbench/hw/puck_emulator.hpp"
 #include "fingerbench/hw/socketcan_bus.hpp"
+#include "fingerbench/hw/task_log_replay.hpp"
 #include "fingerbench/io/files.hpp"
 #include "fingerbench/io/replay.hpp"
 #include "fingerbench/io/thresholds_file.hpp"
 #include "fingerbench/io/trajectory.hpp"
+#include "replay_output.hpp"
 
 namespace fingerbench::cli {
 namespace {
@@ -274,33 +280,101 @@ int hw_loop_timing(int argc, char** argv) {
   return hand.fault() ? 1 : 0;
 }
 
+// The candump log named LOG (a directory is refused by name).
+hw::CandumpLog read_candump_log(const std::string& path) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec))
+    throw io::FileError(path + ": is a directory; LOG must be a candump log file (hw run --log)");
+  return hw::parse_candump_log(io::read_text_file(path), path);
+}
+
+void print_warnings(const std::vector<std::string>& warnings) {
+  for (const std::string& w : warnings) std::fprintf(stderr, "%s\n", w.c_str());
+}
+
+// A log with the host's marks: the live run's decisions, exactly.
+int replay_marked_log(const std::string& path, const hw::CandumpLog& log, core::Policy& policy,
+                      bool json) {
+  const std::unique_ptr<core::EventSink> printer = [&] {
+    if (!json) {
+      std::printf("hw replay %s: %zu frames, %zu host marks, policy %s (exact: the host's marks)\n",
+                  path.c_str(), log.records.size(), log.marks.size(),
+                  std::string(policy.name()).c_str());
+      std::fflush(stdout);
+    }
+    return make_event_printer(json);
+  }();
+  const hw::TaskLogReplay r = hw::replay_task_log(log, path, policy, *printer);
+  std::fflush(stdout);
+  print_warnings(r.warnings);
+  io::ReplayResult result;
+  result.outcome = r.outcome;
+  result.frames_used = static_cast<std::size_t>(r.outcome.ticks);
+  print_replay_outcome(result, r.waypoints.size(), r.tactile_frames, json);
+  const core::MotorCounts& p = r.final_positions;
+  if (json) {
+    const nlohmann::json j = {{"cycles", r.cycles},
+                              {"incomplete_cycles", r.incomplete_cycles},
+                              {"decode_errors", r.decode_errors},
+                              {"fault", core::to_string(r.outcome.fault.fault)},
+                              {"fault_motor", r.outcome.fault.motor},
+                              {"final_positions", p}};
+    std::cout << nlohmann::json{{"hw", j}}.dump() << '\n';
+  } else {
+    if (r.outcome.end == core::TaskEnd::Fault)
+      std::printf("  fault %s (motor %d)\n", core::to_string(r.outcome.fault.fault),
+                  r.outcome.fault.motor);
+    std::printf("  read cycles %zu (%zu incomplete, dropped), decode errors %zu\n", r.cycles,
+                r.incomplete_cycles, r.decode_errors);
+    std::printf("  positions at the last tick F1 %d, F2 %d, F3 %d, spread %d counts\n", p[0], p[1],
+                p[2], p[3]);
+  }
+  return 0;
+}
+
 int hw_replay(int argc, char** argv) {
   ArgParser p("fingerbench hw replay",
-              "Decode a candump log of a hardware run into tactile frames and the commanded\n"
-              "trajectory and feed them through a policy offline.");
+              "Replay a candump log of a hardware run through a policy offline and print every\n"
+              "decision and the outcome, as `fingerbench replay` does. A log written by `hw run\n"
+              "--log` carries the host's marks (ticks, waypoints, the initial grasp): the replay\n"
+              "then takes the live run's decisions exactly. Any other candump log is decoded\n"
+              "into read cycles (the host's GET P) and replayed approximately.");
   p.positional("LOG", "candump log ((SEC.USEC) IFACE ID#DATA)");
   p.option("--thresholds", "FILE", "thresholds file (YAML)", Required::Yes);
   p.option("--policy", "NAME", "policy to run", std::string("paper"));
-  p.option("--trajectory", "FILE", "trajectory CSV instead of the targets found in the log");
+  p.option("--trajectory", "FILE",
+           "trajectory CSV instead of the targets found in the log (logs without marks)");
+  p.flag("--json", "print one JSON object per line instead of a table");
   const Args args = p.parse(argc, argv);
   const std::string path = args.get("LOG");
-  const auto records = hw::parse_candump(io::read_text_file(path), path);
-  const hw::DecodedCanLog log = hw::decode_can_log(records, path);
-  if (log.tactile.frames.empty())
-    throw io::FileError(path + ": no complete tactile frame in the log");
-  const io::Trajectory trajectory =
-      args.find("--trajectory") ? io::read_trajectory(args.get("--trajectory")) : log.commanded;
+  const hw::CandumpLog log = read_candump_log(path);
   const core::Thresholds thresholds = io::read_thresholds_file(args.get("--thresholds"));
   const auto policy = core::make_policy(args.get("--policy"), thresholds);
-  std::printf("hw replay %s: %zu frames, %zu tactile frames, %zu waypoints, policy %s\n",
-              path.c_str(), log.frames, log.tactile.frames.size(), trajectory.size(),
-              std::string(policy->name()).c_str());
-  core::NullEventSink events;
-  const io::ReplayResult r = io::replay_log(log.tactile, *policy, trajectory, events);
-  if (r.log_ended())
-    std::printf("outcome: log ended while the task was running (%zu frames used)\n", r.frames_used);
-  else
-    print_outcome(r.outcome, false);
+  const bool json = args.flag("--json");
+  if (hw::has_task_marks(log)) {
+    if (args.find("--trajectory"))
+      throw UsageError("--trajectory: the log has the host's marks, which name the trajectory");
+    return replay_marked_log(path, log, *policy, json);
+  }
+  const hw::DecodedCanLog decoded = hw::decode_can_log(log.records, path);
+  print_warnings(decoded.warnings);
+  if (decoded.tactile.frames.empty())
+    throw io::FileError(path + ": no complete tactile frame in the log (" +
+                        std::to_string(decoded.cycles) + " read cycles, " +
+                        std::to_string(decoded.incomplete_cycles) + " incomplete)");
+  const io::Trajectory trajectory =
+      args.find("--trajectory") ? io::read_trajectory(args.get("--trajectory")) : decoded.commanded;
+  if (!json)
+    std::printf(
+        "hw replay %s: %zu frames, %zu read cycles (%zu incomplete, dropped), %zu tactile "
+        "frames, %zu waypoints, policy %s (no host marks: approximate)\n",
+        path.c_str(), decoded.frames, decoded.cycles, decoded.incomplete_cycles,
+        decoded.tactile.frames.size(), trajectory.size(), std::string(policy->name()).c_str());
+  std::fflush(stdout);
+  const std::unique_ptr<core::EventSink> printer = make_event_printer(json);
+  const io::ReplayResult r = io::replay_log(decoded.tactile, *policy, trajectory, *printer);
+  std::fflush(stdout);
+  print_replay_outcome(r, trajectory.size(), decoded.tactile.frames.size(), json);
   return 0;
 }
 

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "fingerbench/core/kinematics.hpp"
+#include "fingerbench/hw/host_marks.hpp"
 #include "fingerbench/hw/puck_protocol.hpp"
 
 namespace fingerbench::hw {
@@ -151,6 +152,8 @@ void BarrettHand::read_cycle(double now_s) {
     if (id && id.value.group && motor_of_puck(id.value.from, motor))
       obs.heard[static_cast<std::size_t>(motor)] = true;
   }
+  const bool marks = bus_.takes_marks();
+  if (marks) bus_.annotate(format_time_mark(MarkKind::Read, now_s));
   bool any_pad = false;
   for (std::size_t m = 0; m < pads_.size(); ++m) {
     pads_[m].reset();
@@ -182,13 +185,16 @@ void BarrettHand::read_cycle(double now_s) {
     }
   }
   obs.bus_off = obs.bus_off || bus_.state() == BusState::BusOff;
+  if (marks) bus_.annotate(format_window_end_mark(obs.bus_off));
   if (obs.bus_off) {
     // Frames seen before the bus went off may be partial; trust nothing of this cycle.
     obs.position_fresh.fill(false);
     obs.pad_fresh.fill(false);
   }
   if (!obs.bus_off) publish_tactile(now_s);
-  watchdog_.update(obs);
+  const bool had_fault = static_cast<bool>(watchdog_.fault());
+  const core::FaultStatus fault = watchdog_.update(obs);
+  if (marks && fault && !had_fault) bus_.annotate(format_fault_mark(fault));
 }
 
 void BarrettHand::command_cycle() {

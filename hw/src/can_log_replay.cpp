@@ -1,89 +1,154 @@
 #include "fingerbench/hw/can_log_replay.hpp"
 
 #include <array>
-#include <optional>
+#include <cstdio>
 
+#include "cycle_decoder.hpp"
 #include "fingerbench/hw/puck_protocol.hpp"
-#include "fingerbench/hw/tactile_protocol.hpp"
 
 namespace fingerbench::hw {
 namespace {
 
 constexpr int kPositionProp = 48;  // P: the same id for every firmware VERS >= 64
+constexpr double kGapCycles = 10.0;
 
 [[noreturn]] void fail(std::string_view source, const CandumpRecord& r, const DecodeError& e) {
-  throw CandumpError(std::string(source) + ":" + std::to_string(r.line) + ": " +
-                     describe(e, r.frame));
+  const std::size_t column = r.id_column;
+  throw CandumpError(std::string(source) + ":" + std::to_string(r.line) + ":" +
+                     std::to_string(column) + ": " + describe(e, r.frame));
+}
+
+bool is_set_p(const CandumpRecord& r, core::Motor& m) {
+  if (r.extended || r.rtr || r.error_frame) return false;
+  const auto id = decode_id(r.frame.id);
+  return id && !id.value.group && id.value.from == kHostId && motor_of_puck(id.value.to, m) &&
+         r.frame.dlc >= 4 && (r.frame.data[0] & 0x7F) == kPositionProp &&
+         (r.frame.data[0] & 0x80) != 0;
+}
+
+// The cycles of the log: [begin, end) index ranges of records, each starting at a host GET P.
+std::vector<std::pair<std::size_t, std::size_t>> find_cycles(
+    std::span<const CandumpRecord> records) {
+  std::vector<std::pair<std::size_t, std::size_t>> cycles;
+  detail::CycleDecoder probe;
+  DecodeError ignored{};
+  for (std::size_t i = 0; i < records.size(); ++i) {
+    if (probe.add(records[i], ignored) != detail::CycleDecoder::Kind::HostReadStart) continue;
+    if (!cycles.empty()) cycles.back().second = i;
+    cycles.emplace_back(i, records.size());
+  }
+  return cycles;
 }
 
 }  // namespace
 
-DecodedCanLog decode_can_log(std::span<const CandumpRecord> records, std::string_view source) {
+std::string cycle_gap_warning(const CandumpRecord& previous, const CandumpRecord& next,
+                              double rate_hz, std::string_view source) {
+  const double gap = next.time_s() - previous.time_s();
+  if (!(gap > kGapCycles / rate_hz)) return {};
+  char text[160];
+  std::snprintf(text, sizeof text,
+                ":%zu:2: warning: %.3f s since the read cycle at line %zu (%.0f cycles at %g Hz)",
+                next.line, gap, previous.line, gap * rate_hz, rate_hz);
+  return std::string(source) + text;
+}
+
+DecodedCanLog decode_can_log(std::span<const CandumpRecord> records, std::string_view source,
+                             double rate_hz) {
   DecodedCanLog out;
-  // Pads that appear anywhere in the log are the ones a complete hand frame must contain.
-  std::array<bool, 4> pad_present{};
-  for (const CandumpRecord& r : records) {
-    if (r.extended || r.rtr || r.error_frame) continue;
-    const auto id = decode_id(r.frame.id);
-    core::Motor m{};
-    if (id && id.value.group && id.value.to == kGroupTactFull && motor_of_puck(id.value.from, m))
-      pad_present[static_cast<std::size_t>(m)] = true;
+  out.frames = records.size();
+  const auto cycles = find_cycles(records);
+  out.cycles = cycles.size();
+  // Pass 1: the pads in use are those that complete within some cycle; every hand frame is
+  // checked here, so a corrupt one is an error wherever it is.
+  std::array<bool, core::kMotorCount> in_use{};
+  {
+    detail::CycleDecoder d;
+    std::size_t next_cycle = 0;
+    for (std::size_t i = 0; i < records.size(); ++i) {
+      if (next_cycle < cycles.size() && cycles[next_cycle].first == i) {
+        d.begin();
+        ++next_cycle;
+      }
+      DecodeError e{};
+      const auto kind = d.add(records[i], e);
+      if (kind == detail::CycleDecoder::Kind::Tactile && e.code != DecodeErrc::None)
+        fail(source, records[i], e);
+      if (next_cycle == 0) continue;  // start-up
+      for (std::size_t m = 0; m < in_use.size(); ++m) in_use[m] = in_use[m] || d.pad_complete(m);
+    }
   }
-  std::array<FullPadAssembler, 4> pads{};
-  core::MotorCounts target{};
-  std::array<bool, 4> target_set{};
-  bool have_target = false;
-  const auto flush_target = [&] {
-    if (have_target) out.commanded.push_back(target);
-    target_set.fill(false);
-    have_target = false;
-  };
+  // Pass 2: one tactile frame per complete cycle.
+  detail::CycleDecoder d;
   double last_time = -1.0;
-  for (const CandumpRecord& r : records) {
-    ++out.frames;
-    if (r.extended || r.rtr || r.error_frame) {
-      ++out.ignored;
+  for (std::size_t c = 0; c < cycles.size(); ++c) {
+    const auto [begin, end] = cycles[c];
+    if (c > 0) {
+      std::string w =
+          cycle_gap_warning(records[cycles[c - 1].first], records[begin], rate_hz, source);
+      if (!w.empty()) out.warnings.push_back(std::move(w));
+    }
+    d.begin();
+    for (std::size_t i = begin; i < end; ++i) {
+      DecodeError e{};
+      if (d.add(records[i], e) != detail::CycleDecoder::Kind::Tactile) continue;
+      core::Motor m{};
+      const auto id = decode_id(records[i].frame.id);
+      if (id && motor_of_puck(id.value.from, m) && !in_use[static_cast<std::size_t>(m)])
+        ++out.stray_frames;
+    }
+    bool complete = false;
+    for (std::size_t m = 0; m < in_use.size(); ++m) {
+      if (!in_use[m]) continue;
+      complete = d.pad_complete(m);
+      if (!complete) break;
+    }
+    if (!complete) {
+      ++out.incomplete_cycles;
       continue;
     }
-    const auto id = decode_id(r.frame.id);
+    core::TactileFrame frame(out.tactile.layout.tactel_count());
+    d.write_pads(in_use, frame.pressures_kpa);
+    // Frames must be strictly increasing in time: equal stamps (coarse clocks) are nudged.
+    const double t = records[begin].time_s();
+    frame.time_s = t > last_time ? t : last_time + 1e-6;
+    last_time = frame.time_s;
+    frame.seq = out.tactile.frames.size();
+    out.tactile.frames.push_back(std::move(frame));
+    out.positions.push_back(d.positions());
+  }
+  // The commanded targets, one waypoint per round of SET P.
+  core::MotorCounts target{};
+  std::array<bool, core::kMotorCount> target_set{};
+  bool have_target = false;
+  for (const CandumpRecord& r : records) {
     core::Motor m{};
-    if (id && id.value.group && id.value.to == kGroupTactFull && motor_of_puck(id.value.from, m)) {
-      const auto t = decode_tactile_full(r.frame);
-      if (!t) fail(source, r, t.error);
-      auto& pad = pads[static_cast<std::size_t>(m)];
-      pad.add(t.value);
-      bool all = true;
-      for (std::size_t i = 0; i < pads.size(); ++i)
-        if (pad_present[i] && !pads[i].complete()) all = false;
-      if (!all) continue;
-      core::TactileFrame frame(out.tactile.layout.tactel_count());
-      for (std::size_t i = 0; i < pads.size(); ++i) {
-        const core::TactelRange range = out.tactile.layout.pad_range(i);
-        for (std::size_t k = 0; k < range.end - range.begin; ++k)
-          frame.pressures_kpa[range.begin + k] = tactile_raw_to_kpa(pads[i].raw()[k]);
-        pads[i].reset();
-      }
-      // Frames must be strictly increasing in time: equal stamps (coarse clocks) are nudged.
-      frame.time_s = r.time_s() > last_time ? r.time_s() : last_time + 1e-6;
-      last_time = frame.time_s;
-      frame.seq = out.tactile.frames.size();
-      out.tactile.frames.push_back(std::move(frame));
-    } else if (id && !id.value.group && id.value.from == kHostId && motor_of_puck(id.value.to, m) &&
-               r.frame.dlc >= 4 && (r.frame.data[0] & 0x7F) == kPositionProp &&
-               (r.frame.data[0] & 0x80) != 0) {
-      const auto p = decode_property(r.frame);
-      if (!p) fail(source, r, p.error);
-      const auto i = static_cast<std::size_t>(m);
-      // A second target for the same motor starts the next waypoint.
-      if (target_set[i]) flush_target();
-      target[i] = p.value.value;
-      target_set[i] = true;
-      have_target = true;
-    } else {
-      ++out.ignored;
+    if (!is_set_p(r, m)) continue;
+    const auto p = decode_property(r.frame);
+    if (!p) fail(source, r, p.error);
+    const auto i = static_cast<std::size_t>(m);
+    if (target_set[i]) {  // a second target for the same motor starts the next waypoint
+      out.commanded.push_back(target);
+      target_set.fill(false);
+    }
+    target[i] = p.value.value;
+    target_set[i] = true;
+    have_target = true;
+  }
+  if (have_target) out.commanded.push_back(target);
+  std::size_t hand_frames = 0;
+  {
+    detail::CycleDecoder probe;
+    for (const CandumpRecord& r : records) {
+      DecodeError e{};
+      core::Motor m{};
+      const auto kind = probe.add(r, e);
+      if (kind == detail::CycleDecoder::Kind::Position ||
+          kind == detail::CycleDecoder::Kind::Tactile || is_set_p(r, m))
+        ++hand_frames;
     }
   }
-  flush_target();
+  out.ignored = out.frames - hand_frames;
   return out;
 }
 

@@ -1,6 +1,8 @@
 #include "fingerbench/hw/candump.hpp"
 
+#include <cmath>
 #include <cstdio>
+#include <limits>
 #include <ostream>
 
 namespace fingerbench::hw {
@@ -8,9 +10,15 @@ namespace {
 
 constexpr std::uint32_t kErrFlag = 0x20000000;
 
-[[noreturn]] void fail(std::string_view source, std::size_t line_no, const std::string& what) {
-  throw CandumpError(std::string(source) + ":" + std::to_string(line_no) + ": " + what);
+// Columns are 1-based byte offsets into the line, as compilers report them.
+[[noreturn]] void fail(std::string_view source, std::size_t line_no, std::size_t column,
+                       const std::string& what) {
+  throw CandumpError(std::string(source) + ":" + std::to_string(line_no) + ":" +
+                     std::to_string(column) + ": " + what);
 }
+
+// The host's marks: comment lines starting with this (see HostMark).
+constexpr std::string_view kMarkPrefix = "# fingerbench ";
 
 int hex_digit(char c) {
   if (c >= '0' && c <= '9') return c - '0';
@@ -61,27 +69,43 @@ std::string format_candump(const CandumpRecord& r) {
 CandumpRecord parse_candump_line(std::string_view line, std::string_view source,
                                  std::size_t line_no) {
   CandumpRecord r;
+  const char* const begin = line.data();
+  // The column of a position in `line` (a view into the original line).
+  const auto col = [begin](std::string_view at) {
+    return static_cast<std::size_t>(at.data() - begin) + 1;
+  };
   while (!line.empty() && (line.back() == '\r' || line.back() == ' ')) line.remove_suffix(1);
   if (line.empty() || line.front() != '(')
-    fail(source, line_no, "expected '(' starting the timestamp");
+    fail(source, line_no, 1, "expected '(' starting the timestamp");
   const std::size_t close = line.find(')');
-  if (close == std::string_view::npos) fail(source, line_no, "missing ')' after the timestamp");
+  if (close == std::string_view::npos)
+    fail(source, line_no, line.size() + 1, "missing ')' after the timestamp");
   const std::string_view stamp = line.substr(1, close - 1);
   const std::size_t dot = stamp.find('.');
-  if (dot == std::string_view::npos) fail(source, line_no, "timestamp needs SEC.USEC");
+  if (dot == std::string_view::npos) fail(source, line_no, 2, "timestamp needs SEC.USEC");
   const std::string_view sec = stamp.substr(0, dot), frac = stamp.substr(dot + 1);
-  if (!all_digits(sec) || sec.size() > 18) fail(source, line_no, "timestamp seconds not a number");
+  if (!all_digits(sec) || sec.size() > 18)
+    fail(source, line_no, 2, "timestamp seconds not a number");
   if (!all_digits(frac) || (frac.size() != 6 && frac.size() != 9))
-    fail(source, line_no, "timestamp fraction must have 6 (usec) or 9 (nsec) digits");
+    fail(source, line_no, col(frac), "timestamp fraction must have 6 (usec) or 9 (nsec) digits");
   r.sec = to_int(sec);
   r.nsec = frac.size() == 6 ? to_int(frac) * 1000 : to_int(frac);
+  // Replays work in double seconds: a stamp so large that a double cannot tell microseconds
+  // apart would merge or reorder frames.
+  const double t = r.time_s();
+  if (std::nextafter(t, std::numeric_limits<double>::infinity()) - t > 1e-6)
+    fail(source, line_no, 2,
+         "timestamp " + std::string(stamp) +
+             " s is too large: as a double its resolution is "
+             "coarser than 1 us");
 
   std::string_view rest = line.substr(close + 1);
-  if (rest.empty() || rest.front() != ' ') fail(source, line_no, "expected ' ' after ')'");
+  if (rest.empty() || rest.front() != ' ')
+    fail(source, line_no, close + 2, "expected ' ' after ')'");
   rest.remove_prefix(1);
   const std::size_t space = rest.find(' ');
   if (space == 0 || space == std::string_view::npos)
-    fail(source, line_no, "expected 'IFACE ID#DATA' after the timestamp");
+    fail(source, line_no, col(rest), "expected 'IFACE ID#DATA' after the timestamp");
   r.iface = std::string(rest.substr(0, space));
   rest.remove_prefix(space + 1);
   // Optional direction marker of candump -x.
@@ -89,33 +113,37 @@ CandumpRecord parse_candump_line(std::string_view line, std::string_view source,
   if (tail != std::string_view::npos) {
     const std::string_view marker = rest.substr(tail + 1);
     if (marker != "R" && marker != "T")
-      fail(source, line_no, "unexpected text after the frame: '" + std::string(marker) + "'");
+      fail(source, line_no, col(marker),
+           "unexpected text after the frame: '" + std::string(marker) + "'");
     rest = rest.substr(0, tail);
   }
+  r.id_column = col(rest);
   const std::size_t hash = rest.find('#');
-  if (hash == std::string_view::npos) fail(source, line_no, "frame needs ID#DATA");
+  if (hash == std::string_view::npos) fail(source, line_no, col(rest), "frame needs ID#DATA");
   const std::string_view id = rest.substr(0, hash);
   std::string_view data = rest.substr(hash + 1);
   if (id.size() != 3 && id.size() != 8)
-    fail(source, line_no, "identifier must have 3 (standard) or 8 (extended) hex digits");
-  for (const char c : id) {
-    const int d = hex_digit(c);
-    if (d < 0) fail(source, line_no, "identifier '" + std::string(id) + "' is not hex");
+    fail(source, line_no, col(id), "identifier must have 3 (standard) or 8 (extended) hex digits");
+  for (std::size_t i = 0; i < id.size(); ++i) {
+    const int d = hex_digit(id[i]);
+    if (d < 0)
+      fail(source, line_no, col(id) + i, "identifier '" + std::string(id) + "' is not hex");
     r.raw_id = (r.raw_id << 4) | static_cast<std::uint32_t>(d);
   }
   if (id.size() == 3 && r.raw_id > kCanSffMask)
-    fail(source, line_no, "standard identifier above 7FF");
+    fail(source, line_no, col(id), "standard identifier above 7FF");
   r.extended = id.size() == 8 && (r.raw_id & kErrFlag) == 0;
   r.error_frame = id.size() == 8 && (r.raw_id & kErrFlag) != 0;
-  if (r.extended && r.raw_id > 0x1FFFFFFF) fail(source, line_no, "extended identifier too large");
+  if (r.extended && r.raw_id > 0x1FFFFFFF)
+    fail(source, line_no, col(id), "extended identifier too large");
   r.frame.id = r.raw_id & kCanSffMask;
   if (!data.empty() && data.front() == '#')
-    fail(source, line_no, "CAN FD frames are not supported");
+    fail(source, line_no, col(data), "CAN FD frames are not supported");
   if (!data.empty() && (data.front() == 'R' || data.front() == 'r')) {
     r.rtr = true;
     data.remove_prefix(1);
     if (data.size() > 1 || (data.size() == 1 && (data[0] < '0' || data[0] > '8')))
-      fail(source, line_no, "remote frame length must be one digit 0..8");
+      fail(source, line_no, col(data), "remote frame length must be one digit 0..8");
     r.frame.dlc = data.empty() ? 0 : static_cast<std::uint8_t>(data[0] - '0');
     return r;
   }
@@ -125,10 +153,12 @@ CandumpRecord parse_candump_line(std::string_view line, std::string_view source,
       ++i;
       continue;
     }
-    if (i + 1 >= data.size()) fail(source, line_no, "odd number of hex digits in the data");
+    if (i + 1 >= data.size())
+      fail(source, line_no, col(data) + i, "odd number of hex digits in the data");
     const int hi = hex_digit(data[i]), lo = hex_digit(data[i + 1]);
-    if (hi < 0 || lo < 0) fail(source, line_no, "data is not hex");
-    if (n >= 8) fail(source, line_no, "more than 8 data bytes");
+    if (hi < 0 || lo < 0)
+      fail(source, line_no, col(data) + i + (hi < 0 ? 0 : 1), "data is not hex");
+    if (n >= 8) fail(source, line_no, col(data) + i, "more than 8 data bytes");
     r.frame.data[n++] = static_cast<std::uint8_t>(hi * 16 + lo);
     i += 2;
   }
@@ -136,23 +166,43 @@ CandumpRecord parse_candump_line(std::string_view line, std::string_view source,
   return r;
 }
 
-std::vector<CandumpRecord> parse_candump(std::string_view text, std::string_view source) {
-  std::vector<CandumpRecord> out;
+CandumpLog parse_candump_log(std::string_view text, std::string_view source) {
+  CandumpLog out;
   std::size_t line_no = 0;
   while (!text.empty()) {
     ++line_no;
     const std::size_t nl = text.find('\n');
     std::string_view line = text.substr(0, nl);
     text = nl == std::string_view::npos ? std::string_view{} : text.substr(nl + 1);
-    bool blank = true;
-    for (const char c : line)
-      if (c != ' ' && c != '\r' && c != '\t') blank = false;
-    if (blank) continue;
-    out.push_back(parse_candump_line(line, source, line_no));
-    out.back().line = line_no;
+    const std::size_t first = line.find_first_not_of(" \r\t");
+    if (first == std::string_view::npos) continue;
+    if (line[first] == '#') {  // a comment, as canplayer skips it; the host's marks are kept
+      std::string_view comment = line.substr(first);
+      while (!comment.empty() && (comment.back() == '\r' || comment.back() == ' '))
+        comment.remove_suffix(1);
+      if (comment.substr(0, kMarkPrefix.size()) == kMarkPrefix)
+        out.marks.push_back({line_no, std::string(comment.substr(kMarkPrefix.size()))});
+      continue;
+    }
+    CandumpRecord r = parse_candump_line(line, source, line_no);
+    r.line = line_no;
+    if (!out.records.empty()) {
+      const CandumpRecord& prev = out.records.back();
+      if (r.sec < prev.sec || (r.sec == prev.sec && r.nsec < prev.nsec))
+        fail(source, line_no, 2,
+             "timestamp goes backwards (" + std::to_string(r.time_s() - prev.time_s()) +
+                 " s after line " + std::to_string(prev.line) + ")");
+    }
+    out.records.push_back(std::move(r));
   }
   return out;
 }
+
+std::vector<CandumpRecord> parse_candump(std::string_view text, std::string_view source) {
+  return parse_candump_log(text, source).records;
+}
+
+void LoggingBus::annotate(std::string_view mark) { out_ << kMarkPrefix << mark << '\n'; }
 
 LoggingBus::LoggingBus(CanBus& inner, std::ostream& out, WallClock wall_clock)
     : inner_(inner), out_(out), wall_clock_(std::move(wall_clock)) {

@@ -112,6 +112,9 @@ class BarrettHand final : public core::Hand {
   const BarrettHandConfig& config() const { return config_; }
   // The last decode error, for messages ("583#81: wrong DLC: ..."); empty when none.
   const std::string& last_decode_error() const { return last_decode_error_; }
+  // Writes a host mark into the bus's log when it takes marks (host_marks.hpp).
+  bool takes_marks() const { return bus_.takes_marks(); }
+  void annotate(std::string_view mark) { bus_.annotate(mark); }
   // Puck MT units for a finger torque (saturated at 8191, no ceiling check).
   std::int32_t torque_to_mt(int finger, double torque_nm) const;
 

@@ -9,6 +9,7 @@
 #include <span>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 
 namespace fingerbench::hw {
 
@@ -75,6 +76,11 @@ class CanBus {
   virtual std::uint64_t error_frames() const = 0;
   // Name used in candump logs ("can0", "vcan0", "loop").
   virtual const std::string& name() const = 0;
+  // A note from the host about what it is doing, for a bus that logs (LoggingBus writes it as a
+  // `# fingerbench` comment line): the marks a replay needs. Other buses ignore it.
+  virtual void annotate(std::string_view /*mark*/) {}
+  // Whether annotate() records anything (the host formats marks only then).
+  virtual bool takes_marks() const { return false; }
 };
 
 }  // namespace fingerbench::hw

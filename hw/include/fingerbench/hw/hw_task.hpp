@@ -2,14 +2,53 @@
 // The core task loop on the real hand, paced by the real-time loop: read = BarrettHand::read_cycle,
 // decide = core::TaskLoop::tick (the very policy code the simulator runs), command =
 // BarrettHand::command_cycle. However the task ends (outcome, fault, Ctrl-C) the hand is made safe.
+// When the hand's bus keeps a log (LoggingBus), the session writes the marks `hw replay` needs to
+// give the same decisions (host_marks.hpp).
 #include <atomic>
 #include <span>
 
 #include "fingerbench/core/task_loop.hpp"
+#include "fingerbench/core/waypoints.hpp"
 #include "fingerbench/hw/barrett_hand.hpp"
 #include "fingerbench/hw/rt_loop.hpp"
 
 namespace fingerbench::hw {
+
+// One task on a started hand, phase by phase, for any driver (the real-time loop, a test
+// stepping a simulator in lock-step).
+class HwTaskSession final : public PhasedTask {
+ public:
+  // `hand`, `policy`, `trajectory` and `events` must outlive the session.
+  HwTaskSession(BarrettHand& hand, core::Policy& policy,
+                std::span<const core::MotorCounts> trajectory, core::EventSink& events,
+                const core::TaskConfig& task);
+  // A lazy source (the simulator's planner): each waypoint is marked once it exists, before the
+  // tick that first sees it.
+  HwTaskSession(BarrettHand& hand, core::Policy& policy, core::Waypoints& trajectory,
+                core::EventSink& events, const core::TaskConfig& task);
+  HwTaskSession(const HwTaskSession&) = delete;  // trajectory_ may refer to span_trajectory_
+  HwTaskSession& operator=(const HwTaskSession&) = delete;
+  // Marks the task and its waypoints, reads the initial grasp and resets the policy on it.
+  void start(double now_s);
+  void read(double now_s) override;
+  bool decide(double now_s) override;
+  void command() override;
+  const CycleTraffic* traffic() const override { return &hand_.last_cycle_traffic(); }
+  const core::TaskLoop& loop() const { return loop_; }
+
+ private:
+  HwTaskSession(BarrettHand& hand, core::Policy& policy, std::span<const core::MotorCounts> span,
+                core::Waypoints* source, core::EventSink& events, const core::TaskConfig& task);
+  // Marks the waypoints that became known since the last call.
+  void mark_new_waypoints();
+
+  BarrettHand& hand_;
+  core::SpanWaypoints span_trajectory_;
+  core::Waypoints& trajectory_;
+  core::TaskConfig task_;
+  core::TaskLoop loop_;
+  std::size_t marked_waypoints_ = 0;
+};
 
 struct HwRunResult {
   core::TaskOutcome outcome;  // end == Running when stopped by a signal or max_cycles
