@@ -87,6 +87,10 @@ void SimHandModel::command_position(int motor, std::int32_t counts) {
 
 void SimHandModel::set_torque_limit_mt(int motor, std::int32_t mt) {
   check_motor(motor);
+  // A puck the host has put from PID into IDLE drives nothing: its MT matters only if the host
+  // enters PID again (make_safe lowers MT after idling; the worm drive keeps the squeeze).
+  const auto i = static_cast<std::size_t>(motor);
+  if (idled_[i]) return;
   // The spread's torque is not a grasp parameter in the simulator (fixed spread drive torque).
   if (motor == 3) return;
   hand_.set_torque_limit(motor + 1, mt_to_nm(mt < 0 ? 0 : mt));
@@ -96,7 +100,9 @@ void SimHandModel::set_mode(int motor, int mode) {
   check_motor(motor);
   // IDLE: the worm drive holds the fingers where they are, the squeeze included; PID: holds the
   // present targets. Both keep the simulated drive's targets and limits as they are.
-  modes_[static_cast<std::size_t>(motor)] = mode;
+  const auto i = static_cast<std::size_t>(motor);
+  idled_[i] = mode == hw::mode::kIdle && (modes_[i] != hw::mode::kIdle || idled_[i]);
+  modes_[i] = mode;
 }
 
 void SimHandModel::home(int motor) {

@@ -36,11 +36,16 @@ BarrettHand::BarrettHand(CanBus& bus, const BarrettHandConfig& config)
   torque_nm_.fill(config.initial_torque_nm);
 }
 
-std::int32_t BarrettHand::torque_to_mt(int finger, double torque_nm) const {
+std::int32_t BarrettHand::motor_torque_to_mt(Motor m, double torque_nm) const {
   // libbarrett: puck torque = N*m * IPNM / 125 at the proximal joint of a finger (fact sheet 1.4).
-  const PuckInfo& p = pucks_[static_cast<std::size_t>(finger - 1)];
+  const PuckInfo& p = pucks_[static_cast<std::size_t>(m)];
   const double mt = std::round(std::max(0.0, torque_nm) * p.ipnm / 125.0);
-  return static_cast<std::int32_t>(std::min(mt, double{kPackedTorqueMax}));
+  const double cap = std::min<double>(kPackedTorqueMax, std::max<std::int32_t>(0, config_.max_mt));
+  return static_cast<std::int32_t>(std::min(mt, cap));
+}
+
+std::int32_t BarrettHand::torque_to_mt(int finger, double torque_nm) const {
+  return motor_torque_to_mt(static_cast<Motor>(finger - 1), torque_nm);
 }
 
 void BarrettHand::send_frame(const CanFrame& f) {
@@ -220,15 +225,20 @@ void BarrettHand::command_cycle() {
 void BarrettHand::make_safe() {
   pending_p_.fill(std::nullopt);
   pending_mt_.fill(std::nullopt);
+  const double safe = std::min(config_.safe_torque_nm, config_.torque_ceiling_nm);
+  for (int finger = 1; finger <= kFingerCount; ++finger)
+    torque_nm_[static_cast<std::size_t>(finger - 1)] = safe;
+  const auto lower_torque = [&] {
+    for (const Motor motor : kMotors)
+      set_property(motor, Prop::MT, motor_torque_to_mt(motor, safe));
+  };
   if (config_.safe_action == SafeAction::Idle) {
+    // Idle first: no puck is driven at the old torque while the others are being lowered.
     for (const Motor motor : kMotors) set_property(motor, Prop::MODE, mode::kIdle);
+    lower_torque();
     return;
   }
-  const double safe = std::min(config_.safe_torque_nm, config_.torque_ceiling_nm);
-  for (int finger = 1; finger <= kFingerCount; ++finger) {
-    torque_nm_[static_cast<std::size_t>(finger - 1)] = safe;
-    set_property(static_cast<Motor>(finger - 1), Prop::MT, torque_to_mt(finger, safe));
-  }
+  lower_torque();
   // Hold where the hand is, not where it was going.
   for (const Motor motor : kMotors) {
     const auto m = static_cast<std::size_t>(motor);

@@ -97,18 +97,24 @@ std::int32_t BarrettHand::get_property(std::uint8_t puck, int prop_id, const cha
 }
 
 void BarrettHand::wake_pucks() {
-  // One puck at a time with a gap: transceivers joining the bus together can drive the host
-  // bus-off (libbarrett; pyHand's broadcast to 0x400 is the riskier reading, fact sheet 6.11).
+  // As libbarrett: only pucks still in monitor mode (STAT = 0) are woken (newer firmware wakes
+  // by itself, and a SET STAT to a running puck would reset it), one at a time with a gap:
+  // transceivers joining the bus together can drive the host bus-off (fact sheet 2.7, 6.11).
+  const int stat_id = PropertyTable::discovery().id(Prop::STAT);
+  bool woke = false;
   for (const Motor m : kMotors) {
-    if (!bus_.send(encode_set(host_to_node(puck_of(m)), PropertyTable::discovery().id(Prop::STAT),
-                              stat::kReady, SetWidth::Bits16)))
+    if (get_property(puck_of(m), stat_id, "STAT") != stat::kReset) continue;
+    if (!bus_.send(encode_set(host_to_node(puck_of(m)), stat_id, stat::kReady, SetWidth::Bits16)))
       throw HandStartupError("cannot send STAT = 2 to " + puck_name(puck_of(m)));
+    woke = true;
     pause(config_.wake_gap, "the wake-up");
   }
-  pause(config_.wake_settle, "the wake-up");
-  drain(std::chrono::microseconds(1000));
+  if (woke) {
+    pause(config_.wake_settle, "the wake-up");
+    drain(std::chrono::microseconds(1000));
+  }
   for (const Motor m : kMotors) {
-    const std::int32_t stat = get_property(puck_of(m), 5, "STAT");
+    const std::int32_t stat = get_property(puck_of(m), stat_id, "STAT");
     if (stat != stat::kReady)
       throw HandStartupError(puck_name(puck_of(m)) + ": STAT = " + std::to_string(stat) +
                              " after wake-up (expected 2, READY)");
@@ -179,11 +185,17 @@ void BarrettHand::wait_until_done(std::span<const Motor> motors, const char* sta
 
 void BarrettHand::home_hand() {
   // Fingers first, then the spread (libbarrett initialize()).
-  for (const Motor m : kFingers) set_property(m, Prop::CMD, cmd::kHi);
-  wait_until_done(kFingers, "HI of the fingers");
-  const std::array<Motor, 1> spread = {Motor::Spread};
-  set_property(Motor::Spread, Prop::CMD, cmd::kHi);
-  wait_until_done(spread, "HI of the spread");
+  try {
+    for (const Motor m : kFingers) set_property(m, Prop::CMD, cmd::kHi);
+    wait_until_done(kFingers, "HI of the fingers");
+    const std::array<Motor, 1> spread = {Motor::Spread};
+    set_property(Motor::Spread, Prop::CMD, cmd::kHi);
+    wait_until_done(spread, "HI of the spread");
+  } catch (const HandStartupError&) {
+    // A HI cut short (Ctrl-C, a timeout) would drive on against the stops: stop every motor.
+    for (const Motor m : kMotors) set_property(m, Prop::MODE, mode::kIdle);
+    throw;
+  }
 }
 
 void BarrettHand::enter_position_mode() {
@@ -198,15 +210,21 @@ void BarrettHand::enter_position_mode() {
     set_property(
         static_cast<Motor>(finger - 1), Prop::MT,
         torque_to_mt(finger, std::min(config_.initial_torque_nm, config_.torque_ceiling_nm)));
+  // The spread is driven at its rated torque at most.
+  set_property(Motor::Spread, Prop::MT,
+               std::clamp<std::int32_t>(config_.max_mt, 0, kPackedTorqueMax));
   // Entering PID holds the present position; targets are then streamed as SET P (LB hand.cpp).
   for (const Motor m : kMotors) set_property(m, Prop::MODE, mode::kPid);
 }
 
 void BarrettHand::configure_tactile() {
-  for (const Motor m : kMotors) {
-    const auto i = static_cast<std::size_t>(m);
-    if (pucks_[i].pad_read) set_property(m, Prop::TACT, tact::kFull);
-  }
+  // libbarrett's pad initialisation: TACTID was checked (identify_pucks), then TACT = 0 (none),
+  // TACT = 3 (tare: the pads must be untouched now), then FULL for the loop.
+  for (const int step : {tact::kNone, tact::kTare, tact::kFull})
+    for (const Motor m : kMotors) {
+      const auto i = static_cast<std::size_t>(m);
+      if (pucks_[i].pad_read) set_property(m, Prop::TACT, step);
+    }
   // SET TACT = 2 also makes the pucks transmit a FULL reading: drain it.
   drain(std::chrono::microseconds(20000));
 }

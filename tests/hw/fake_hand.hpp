@@ -8,7 +8,7 @@
 
 namespace fingerbench::hw::testing {
 
-struct FakeHandModel final : EmulatedHandModel {
+struct FakeHandModel : EmulatedHandModel {
   std::array<std::int32_t, 4> counts{1000, 2000, 3000, 500};
   std::array<std::array<double, kCellsPerPad>, 4> kpa{};
   std::array<std::int32_t, 4> mt{};

@@ -132,14 +132,16 @@ PuckFaults silent_puck(int motor) {
 INSTANTIATE_TEST_SUITE_P(
     Emulator, InjectedFaults,
     ::testing::Values(
-        // Dropped replies: all of a puck's (it falls silent), every second one (its pad never
-        // completes), only its positions.
+        // Dropped replies: all of a puck's (it falls silent), every second one (6 replies a
+        // cycle, so the same ones are lost every cycle: after the start-up's replies these are
+        // the position reply and two of the pad's, and the position goes stale first), only its
+        // positions.
         FaultCase{"drop all replies", Link::Loopback,
                   [](PuckEmulator& e) { e.faults().drop_every[1] = 1; }, HandFault::PuckSilent, 1,
                   4},
         FaultCase{"drop every second reply", Link::Loopback,
-                  [](PuckEmulator& e) { e.faults().drop_every[0] = 2; }, HandFault::StaleTactile, 0,
-                  4},
+                  [](PuckEmulator& e) { e.faults().drop_every[0] = 2; }, HandFault::StalePosition,
+                  0, 4},
         FaultCase{"drop positions", Link::SocketPair,
                   [](PuckEmulator& e) { e.faults().drop_positions[2] = true; },
                   HandFault::StalePosition, 2, 4},

@@ -3,11 +3,14 @@
 #include <atomic>
 #include <chrono>
 #include <memory>
+#include <sstream>
+#include <vector>
 
 #include <gtest/gtest.h>
 
 #include "fake_hand.hpp"
 #include "fingerbench/hw/barrett_hand.hpp"
+#include "fingerbench/hw/candump.hpp"
 #include "fingerbench/hw/loopback_bus.hpp"
 #include "fingerbench/hw/puck_emulator.hpp"
 #include "fingerbench/hw/puck_protocol.hpp"
@@ -174,8 +177,8 @@ TEST_P(WatchdogFaults, EndInSafeStopWithTheRightReason) {
   EXPECT_EQ(rig.hand.fault().motor, fc.motor);
   rig.bus.set_state(BusState::Active);  // let make_safe's frames through after a bus-off test
   rig.hand.make_safe();
-  // Safe torque 0.2 N*m -> MT 32 on every finger; the spread holds in PID.
-  for (const Motor m : {Motor::F1, Motor::F2, Motor::F3}) {
+  // Safe torque 0.2 N*m -> MT 32 on every puck, the spread's included; the spread holds in PID.
+  for (const Motor m : {Motor::F1, Motor::F2, Motor::F3, Motor::Spread}) {
     if (fc.expected == HandFault::PuckSilent && static_cast<int>(m) == fc.motor) continue;
     EXPECT_EQ(rig.emulator.property(m, Prop::MT), 32) << fc.name;  // a silent puck hears nothing
   }
@@ -213,7 +216,7 @@ TEST(BarrettHand, TorqueNeverAboveCeiling) {
   rig.hand.set_torque_limit(1, 100.0);
   EXPECT_EQ(rig.hand.fault().fault, HandFault::TorqueOverLimit);
   EXPECT_DOUBLE_EQ(rig.hand.torque_limit(1), 2.5);
-  EXPECT_EQ(rig.hand.torque_to_mt(1, 100.0), 8191);  // 16000 saturates at the 14-bit limit
+  EXPECT_EQ(rig.hand.torque_to_mt(1, 100.0), 2200);  // 16000 MT: capped at the rated 2200
   EXPECT_EQ(rig.hand.torque_to_mt(1, -1.0), 0);
 }
 
@@ -222,9 +225,134 @@ TEST(BarrettHand, IdleSafeAction) {
   c.safe_action = SafeAction::Idle;
   Rig rig(c);
   rig.hand.start();
+  rig.hand.set_torque_limit(2, 1.0);
+  rig.hand.command_cycle();
+  ASSERT_EQ(rig.emulator.property(Motor::F2, Prop::MT), 160);
   rig.hand.make_safe();
-  for (const Motor m : {Motor::F1, Motor::F2, Motor::F3, Motor::Spread})
+  for (const Motor m : {Motor::F1, Motor::F2, Motor::F3, Motor::Spread}) {
     EXPECT_EQ(rig.emulator.property(m, Prop::MODE), mode::kIdle);
+    EXPECT_EQ(rig.emulator.property(m, Prop::MT), 32);  // a later PID drives at the safe torque
+  }
+}
+
+TEST(BarrettHand, MtIsCappedInPuckUnitsOnAllFourPucks) {
+  BarrettHandConfig c = fast_config();
+  c.torque_ceiling_nm = 100.0;  // a ceiling far above what the pucks are rated for
+  c.max_mt = 1500;
+  Rig rig(c);
+  rig.hand.start();
+  EXPECT_EQ(rig.emulator.property(Motor::Spread, Prop::MT), 1500);  // not the default 2200
+  rig.hand.set_torque_limit(1, 50.0);                               // 8000 MT uncapped
+  rig.hand.set_torque_limit(3, 5.0);                                // 800 MT: below the cap
+  rig.hand.command_cycle();
+  EXPECT_FALSE(rig.hand.fault());
+  EXPECT_EQ(rig.emulator.property(Motor::F1, Prop::MT), 1500);
+  EXPECT_EQ(rig.emulator.property(Motor::F3, Prop::MT), 800);
+  // The default cap is the pucks' rated MT; above the packed format's 14 bits nothing goes.
+  EXPECT_EQ(BarrettHandConfig{}.max_mt, 2200);
+  BarrettHandConfig wide = fast_config();
+  wide.max_mt = 100000;
+  Rig unrated(wide);
+  unrated.hand.start();
+  EXPECT_EQ(unrated.hand.torque_to_mt(1, 100.0), 8191);
+}
+
+// The host's frames of a start-up, as a candump log shows them.
+std::vector<CandumpRecord> host_frames_of_start(const PuckEmulatorConfig& emulator_config) {
+  FakeHandModel model;
+  PuckEmulator emulator(model, emulator_config);
+  LoopbackBus bus;
+  auto port = bus.open_port("loop");
+  bus.attach(emulator);
+  std::ostringstream log;
+  LoggingBus logging(*port, log);
+  BarrettHand hand(logging, fast_config());
+  hand.start();
+  bus.detach(emulator);
+  std::vector<CandumpRecord> host;
+  for (const CandumpRecord& r : parse_candump(log.str(), "start.log")) {
+    const auto id = decode_id(r.frame.id);
+    if (id && id.value.from == kHostId) host.push_back(r);
+  }
+  return host;
+}
+
+// SETs of property `prop` (id at VERS 175) to `puck`, in order.
+std::vector<std::int32_t> sets_to(const std::vector<CandumpRecord>& host, std::uint8_t puck,
+                                  int prop) {
+  std::vector<std::int32_t> values;
+  for (const CandumpRecord& r : host) {
+    const auto id = decode_id(r.frame.id);
+    if (id.value.group || id.value.to != puck || r.frame.dlc < 4 ||
+        r.frame.data[0] != (0x80 | prop))
+      continue;
+    const auto p = decode_property(r.frame);
+    if (p) values.push_back(p.value.value);
+  }
+  return values;
+}
+
+TEST(BarrettHandStartup, WakesOnlyPucksStillInMonitorMode) {
+  PuckEmulatorConfig asleep;
+  const auto cold = host_frames_of_start(asleep);
+  PuckEmulatorConfig awake;
+  awake.start_awake = true;  // newer firmware leaves monitor mode by itself
+  const auto warm = host_frames_of_start(awake);
+  for (std::uint8_t puck = 11; puck <= 14; ++puck) {
+    EXPECT_EQ(sets_to(cold, puck, 5), std::vector<std::int32_t>{stat::kReady}) << int{puck};
+    EXPECT_TRUE(sets_to(warm, puck, 5).empty()) << "SET STAT to running puck " << int{puck};
+  }
+}
+
+TEST(BarrettHandStartup, TactileInitIsTactidThenNoneThenTareThenFull) {
+  const auto host = host_frames_of_start({});
+  for (std::uint8_t puck = 11; puck <= 14; ++puck) {
+    // TACT = 106, TACTID = 107 at VERS 175.
+    EXPECT_EQ(sets_to(host, puck, 106),
+              (std::vector<std::int32_t>{tact::kNone, tact::kTare, tact::kFull}))
+        << int{puck};
+    std::size_t tactid_get = host.size(), first_tact_set = host.size();
+    for (std::size_t i = 0; i < host.size(); ++i) {
+      const auto id = decode_id(host[i].frame.id);
+      if (id.value.group || id.value.to != puck) continue;
+      if (host[i].frame.dlc == 1 && host[i].frame.data[0] == 107 && tactid_get == host.size())
+        tactid_get = i;
+      if (host[i].frame.data[0] == (0x80 | 106) && first_tact_set == host.size())
+        first_tact_set = i;
+    }
+    EXPECT_LT(tactid_get, first_tact_set) << "TACTID is checked before the pad is set up";
+  }
+}
+
+// Raises the stop flag when the first HI arrives, as a Ctrl-C during homing would.
+struct StopOnHomeModel final : FakeHandModel {
+  std::atomic<bool>* stop = nullptr;
+  void home(int m) override {
+    FakeHandModel::home(m);
+    stop->store(true);
+  }
+};
+
+TEST(BarrettHandStartup, AnInterruptedHiLeavesEveryPuckIdle) {
+  for (const bool by_timeout : {false, true}) {
+    std::atomic<bool> stop{false};
+    StopOnHomeModel model;
+    std::atomic<bool> unused{false};
+    model.stop = by_timeout ? &unused : &stop;
+    PuckEmulatorConfig ec;
+    ec.hi_busy_polls = 1000000;  // a HI that does not finish
+    PuckEmulator emulator(model, ec);
+    LoopbackBus bus;
+    auto port = bus.open_port("loop");
+    bus.attach(emulator);
+    BarrettHand hand(*port, fast_config());
+    hand.set_stop_flag(&stop);
+    EXPECT_THROW(hand.start(), HandStartupError);
+    for (const Motor m : {Motor::F1, Motor::F2, Motor::F3, Motor::Spread})
+      EXPECT_EQ(emulator.property(m, Prop::MODE), mode::kIdle) << (by_timeout ? "timeout" : "stop");
+    EXPECT_GT(model.homed[0], 0);
+    bus.detach(emulator);
+  }
 }
 
 }  // namespace

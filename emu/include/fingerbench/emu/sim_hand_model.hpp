@@ -75,6 +75,7 @@ class SimHandModel final : public hw::EmulatedHandModel {
   std::function<double()> time_source_;
   core::MotorCounts targets_{};
   std::array<int, 4> modes_{};
+  std::array<bool, 4> idled_{};  // set to IDLE by the host after another mode
   int homes_ = 0;
   double lag_s_ = 0.0;
 };

@@ -27,9 +27,11 @@
 
 namespace fingerbench::hw {
 
+// Either way make_safe() lowers MT on every puck (spread included) to safe_torque_nm.
 enum class SafeAction : std::uint8_t {
-  HoldPosition,  // PID on the last measured position, torque limit lowered to safe_torque_nm
-  Idle,          // MODE = IDLE on every puck (the fingers' worm drives are not backdrivable)
+  HoldPosition,  // PID on the last measured position at the safe torque
+  Idle,          // MODE = IDLE on every puck (the fingers' worm drives are not backdrivable),
+                 // then the safe MT, so that a later PID drives no harder
 };
 
 struct BarrettHandConfig {
@@ -51,7 +53,9 @@ struct BarrettHandConfig {
   // Late replies (of an earlier window) drained at the start of a cycle, at most; more in one
   // cycle means something floods the bus; the rest is read in the window like any reply.
   int max_late_frames_per_cycle = 256;
-  // Torque (N*m at the proximal joint; MT = tau * IPNM / 125, saturated at 8191).
+  // Torque (N*m at the proximal joint; MT = tau * IPNM / 125). Every SET MT, on all four pucks,
+  // is capped at max_mt puck units: the pucks' rated (default) MT, 2200 (fact sheet 2.8).
+  std::int32_t max_mt = 2200;
   double initial_torque_nm = 0.35;
   double torque_ceiling_nm = 2.5;  // a request above it is a TorqueOverLimit fault
   double safe_torque_nm = 0.2;
@@ -115,8 +119,10 @@ class BarrettHand final : public core::Hand {
   // Writes a host mark into the bus's log when it takes marks (host_marks.hpp).
   bool takes_marks() const { return bus_.takes_marks(); }
   void annotate(std::string_view mark) { bus_.annotate(mark); }
-  // Puck MT units for a finger torque (saturated at 8191, no ceiling check).
+  // Puck MT units for a finger torque (capped at max_mt and 8191, no ceiling check).
   std::int32_t torque_to_mt(int finger, double torque_nm) const;
+  // The same for any motor (the spread's torque with its own IPNM).
+  std::int32_t motor_torque_to_mt(core::Motor m, double torque_nm) const;
 
   // core::Hand
   const core::TactileLayout& tactile_layout() const override { return layout_; }
