@@ -20,7 +20,8 @@ HwTaskSession::HwTaskSession(BarrettHand& hand, core::Policy& policy,
       span_trajectory_(span),
       trajectory_(source != nullptr ? *source : span_trajectory_),
       task_(task),
-      loop_(hand, policy, trajectory_, events, task) {}
+      loop_(hand, policy, trajectory_, events, task),
+      period_s_(1.0 / task.tactile_rate_hz) {}
 
 void HwTaskSession::mark_new_waypoints() {
   // The loop asks only for the next waypoint (TaskLoop::observe); asking first changes nothing
@@ -50,13 +51,25 @@ void HwTaskSession::start(double now_s) {
     mark_new_waypoints();
     hand_.annotate(format_time_mark(MarkKind::Start, now_s));
   }
+  start_s_ = now_s;
+  cycles_ = 0;
+  last_seq_ = hand_.tactile().seq;
   loop_.start(now_s);
 }
 
-void HwTaskSession::read(double now_s) { hand_.read_cycle(now_s); }
+void HwTaskSession::read(double now_s) {
+  hand_.read_cycle(now_s);
+  ++cycles_;
+}
 
 bool HwTaskSession::decide(double now_s) {
-  if (hand_.takes_marks() && !loop_.finished()) {
+  if (loop_.finished()) return false;
+  if (hand_.tactile().seq == last_seq_ && !hand_.fault()) {
+    ++waits_;
+    return true;
+  }
+  last_seq_ = hand_.tactile().seq;
+  if (hand_.takes_marks()) {
     mark_new_waypoints();
     hand_.annotate(format_time_mark(MarkKind::Tick, now_s));
   }

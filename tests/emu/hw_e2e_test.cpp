@@ -101,7 +101,7 @@ sim::TaskPhaseResult run_phase_on_hw(sim::TaskPhase& phase, Link link, const std
       result.dropped = true;
       break;
     }
-    phase.scene.step_until(session.loop().next_tick_s());
+    phase.scene.step_until(session.next_read_s());
   }
   result.outcome = session.loop().outcome();
   seen.counters = hand.counters();

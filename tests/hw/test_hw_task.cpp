@@ -122,6 +122,61 @@ TEST(HwTask, SilentPuckEndsTheTaskWithAFault) {
   EXPECT_LE(result.outcome.ticks, 4u);
 }
 
+// Records the frame every tick saw; advances through the trajectory and never stops it.
+class SeqRecorder final : public core::Policy {
+ public:
+  std::string_view name() const noexcept override { return "seq-recorder"; }
+  void reset(const core::Observation& initial) override { seqs.push_back(initial.seq); }
+  core::Command tick(const core::Observation& obs, core::EventSink&) override {
+    seqs.push_back(obs.seq);
+    core::Command c;
+    c.advance = true;
+    return c;
+  }
+  std::vector<std::uint64_t> seqs;  // the initial grasp's first
+};
+
+// Lock-step cycles of a session (no real-time pacing): how many the policy ticked in.
+std::uint64_t run_cycles(HwTaskSession& session, int cycles) {
+  for (int c = 0; c < cycles; ++c) {
+    const double now = session.next_read_s();
+    session.read(now);
+    if (!session.decide(now)) break;
+    session.command();
+  }
+  return session.loop().outcome().ticks;
+}
+
+TEST(HwTask, NoPolicyTickOnStaleTactileData) {
+  TaskRig r;
+  r.hand.start();
+  r.press_all(20.0);
+  SeqRecorder policy;
+  core::NullEventSink events;
+  const std::vector<core::MotorCounts> trajectory(100, core::MotorCounts{1000, 1000, 1000, 0});
+  HwTaskSession session(r.hand, policy, trajectory, events, {});
+  session.start(0.0);
+  ASSERT_EQ(run_cycles(session, 3), 3u);
+  // Every second reply of F2 lost for three cycles (6 replies a cycle, so each cycle loses two
+  // or three of its pad's five FULL frames); three cycles stay within the watchdog's threshold.
+  r.emulator.faults().drop_every[1] = 2;
+  const std::uint64_t ticks = run_cycles(session, 3);
+  r.emulator.faults().drop_every[1] = 0;
+  EXPECT_EQ(ticks, 3u) << "the policy ticked on a frame missing a pad";
+  EXPECT_EQ(session.waits(), 3u);
+  EXPECT_FALSE(r.hand.fault()) << core::to_string(r.hand.fault().fault);
+  EXPECT_EQ(run_cycles(session, 2), 5u);
+  // Every tick saw a frame it had not seen before.
+  for (std::size_t i = 1; i < policy.seqs.size(); ++i)
+    EXPECT_GT(policy.seqs[i], policy.seqs[i - 1]) << "tick " << i;
+  // Data that stays stale: the watchdog's StaleTactile ends the task at its next tick.
+  r.emulator.faults().drop_tactile[1] = true;
+  run_cycles(session, 10);
+  EXPECT_EQ(session.loop().outcome().end, core::TaskEnd::Fault);
+  EXPECT_EQ(session.loop().outcome().fault.fault, core::HandFault::StaleTactile);
+  EXPECT_EQ(session.loop().outcome().ticks, 5u);
+}
+
 TEST(RtLoop, PercentilesNearestRank) {
   std::vector<double> v;
   for (int i = 1; i <= 1000; ++i) v.push_back(i);

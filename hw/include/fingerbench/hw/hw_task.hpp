@@ -31,10 +31,17 @@ class HwTaskSession final : public PhasedTask {
   // Marks the task and its waypoints, reads the initial grasp and resets the policy on it.
   void start(double now_s);
   void read(double now_s) override;
+  // Ticks the policy only on a new tactile frame: when a pad missed a FULL frame this cycle
+  // (the hand published nothing new) the loop waits for the next cycle, and the watchdog's
+  // StaleTactile follows if it goes on; a fault is always ticked (it ends the task).
   bool decide(double now_s) override;
   void command() override;
   const CycleTraffic* traffic() const override { return &hand_.last_cycle_traffic(); }
   const core::TaskLoop& loop() const { return loop_; }
+  // When the next read cycle is due (the start plus one period per cycle read).
+  double next_read_s() const { return start_s_ + static_cast<double>(cycles_) * period_s_; }
+  // Cycles the policy waited through for want of a new tactile frame.
+  std::uint64_t waits() const { return waits_; }
 
  private:
   HwTaskSession(BarrettHand& hand, core::Policy& policy, std::span<const core::MotorCounts> span,
@@ -48,6 +55,11 @@ class HwTaskSession final : public PhasedTask {
   core::TaskConfig task_;
   core::TaskLoop loop_;
   std::size_t marked_waypoints_ = 0;
+  double start_s_ = 0.0;
+  double period_s_;
+  std::uint64_t cycles_ = 0;    // reads since the start
+  std::uint64_t last_seq_ = 0;  // of the frame the policy last saw
+  std::uint64_t waits_ = 0;
 };
 
 struct HwRunResult {
