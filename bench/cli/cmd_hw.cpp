@@ -22,6 +22,7 @@
 #include "fingerbench/hw/candump.hpp"
 #include "fingerbench/hw/hw_task.hpp"
 #include "fingerbench/hw/loopback_bus.hpp"
+#include "fingerbench/hw/motion_limits.hpp"
 #include "fingerbench/hw/puck_emulator.hpp"
 #include "fingerbench/hw/socketcan_bus.hpp"
 #include "fingerbench/hw/task_log_replay.hpp"
@@ -105,7 +106,10 @@ void add_bus_options(ArgParser& p) {
   p.option("--can", "IFACE", "SocketCAN interface of the hand (can0, vcan0)");
   p.flag("--emulate", "use the in-process puck emulator (static hand) instead of --can");
   p.option("--log", "FILE", "write every frame sent and received as a candump log");
-  p.flag("--no-home", "skip HI (the hand is already initialised)");
+  p.flag("--no-home",
+         "skip HI: the hand must have been homed since power-up; refused when a position read\n"
+         "back is outside the homed range, and on a real bus without --confirm-homed");
+  p.flag("--confirm-homed", "with --no-home on --can: the hand was homed since it powered up");
   p.flag("--no-rt", "do not ask for SCHED_FIFO and locked memory");
   p.option("--read-window", "MS",
            "longest wait per cycle for the positions and pads (ms, below the period); the\n"
@@ -124,6 +128,10 @@ double positive(const Args& args, const char* option) {
 hw::BarrettHandConfig hand_config(const Args& args, double rate_hz) {
   hw::BarrettHandConfig c;
   c.initialise = !args.flag("--no-home");
+  if (!c.initialise && !args.flag("--emulate") && !args.flag("--confirm-homed"))
+    throw UsageError(
+        "--no-home skips homing: a hand that was not homed since power-up reads wrong positions "
+        "and the first move can drive it against its stops; confirm with --confirm-homed");
   const double window_ms = positive(args, "--read-window");
   if (window_ms >= 1000.0 / rate_hz)
     throw UsageError("--read-window " + args.get("--read-window") + " ms must be shorter than " +
@@ -201,6 +209,11 @@ int hw_run(int argc, char** argv) {
   // As in simulation: the task loop clips readjustments at the ceiling, so the hand never gets
   // a request it must refuse (a request above it from elsewhere still faults the hand).
   task.max_torque_nm = config.torque_ceiling_nm;
+  // Refused before anything moves: a step the pucks' MCV/MOV cannot follow in one cycle.
+  hw::check_trajectory_steps(
+      trajectory,
+      hw::step_limits(config.close_velocity, config.open_velocity, task.tactile_rate_hz),
+      args.get("--trajectory"));
   BusSetup setup(args, 0.0);
   hw::BarrettHand hand(setup.bus(), config);
   hw::StopSignalGuard guard;  // before start(): a Ctrl-C during the start-up is not lost

@@ -209,6 +209,11 @@ void BarrettHand::command_cycle() {
     pending_mt_.fill(std::nullopt);
     return;
   }
+  // Targets beyond a step limit stay queued and are approached cycle by cycle.
+  core::MotorCounts next = sent_p_;
+  for (std::size_t m = 0; m < next.size(); ++m)
+    if (pending_p_[m]) next[m] = *pending_p_[m];
+  if (step_limits_) next = limit_step(sent_p_, next, *step_limits_);
   for (const Motor motor : kMotors) {
     const auto m = static_cast<std::size_t>(motor);
     if (m < pending_mt_.size() && pending_mt_[m]) {
@@ -216,8 +221,9 @@ void BarrettHand::command_cycle() {
       pending_mt_[m].reset();
     }
     if (pending_p_[m]) {
-      set_property(motor, Prop::P, *pending_p_[m]);
-      pending_p_[m].reset();
+      set_property(motor, Prop::P, next[m]);
+      sent_p_[m] = next[m];
+      if (next[m] == *pending_p_[m]) pending_p_[m].reset();
     }
   }
 }

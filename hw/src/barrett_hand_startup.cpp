@@ -205,6 +205,16 @@ void BarrettHand::enter_position_mode() {
     if (positions_[i] < config_.min_counts[i] || positions_[i] > config_.max_counts[i])
       throw HandStartupError(puck_name(puck_of(m)) + ": position " + std::to_string(positions_[i]) +
                              " outside the plausible range");
+    // Without HI the encoders count from wherever the pucks powered up: a hand that was not
+    // homed reads positions outside the homed (commandable) range, or by chance inside it.
+    if (!config_.initialise &&
+        (positions_[i] < config_.command_min[i] || positions_[i] > config_.command_max[i]))
+      throw HandStartupError(puck_name(puck_of(m)) + ": position " + std::to_string(positions_[i]) +
+                             " is outside the homed range " +
+                             std::to_string(config_.command_min[i]) + ".." +
+                             std::to_string(config_.command_max[i]) +
+                             ": the hand is not homed; start without --no-home");
+    sent_p_[i] = positions_[i];
   }
   for (int finger = 1; finger <= core::kFingerCount; ++finger)
     set_property(

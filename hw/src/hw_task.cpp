@@ -1,5 +1,8 @@
 #include "fingerbench/hw/hw_task.hpp"
 
+#include <algorithm>
+#include <cstdlib>
+
 #include "fingerbench/hw/host_marks.hpp"
 
 namespace fingerbench::hw {
@@ -21,7 +24,11 @@ HwTaskSession::HwTaskSession(BarrettHand& hand, core::Policy& policy,
       trajectory_(source != nullptr ? *source : span_trajectory_),
       task_(task),
       loop_(hand, policy, trajectory_, events, task),
-      period_s_(1.0 / task.tactile_rate_hz) {}
+      limits_(hw::step_limits(hand.config().close_velocity, hand.config().open_velocity,
+                              task.tactile_rate_hz)),
+      period_s_(1.0 / task.tactile_rate_hz) {
+  hand.set_step_limits(limits_);
+}
 
 void HwTaskSession::mark_new_waypoints() {
   // The loop asks only for the next waypoint (TaskLoop::observe); asking first changes nothing
@@ -78,6 +85,43 @@ bool HwTaskSession::decide(double now_s) {
 
 void HwTaskSession::command() { hand_.command_cycle(); }
 
+namespace {
+
+// Moves the fingers to the first waypoint before the task: one round of SET P per cycle, each
+// step within the hand's step limits, until the targets sent are the waypoint.
+class Approach final : public PhasedTask {
+ public:
+  Approach(BarrettHand& hand, const core::MotorCounts& target) : hand_(hand) {
+    const BarrettHandConfig& c = hand.config();
+    for (std::size_t m = 0; m < target_.size(); ++m)
+      target_[m] = std::clamp(target[m], c.command_min[m], c.command_max[m]);
+  }
+  void read(double now_s) override { hand_.read_cycle(now_s); }
+  bool decide(double) override { return !hand_.fault() && hand_.sent_targets() != target_; }
+  void command() override {
+    hand_.command_positions(target_);
+    hand_.command_cycle();
+  }
+  const CycleTraffic* traffic() const override { return &hand_.last_cycle_traffic(); }
+  bool reached() const { return hand_.sent_targets() == target_; }
+  // Cycles enough for the longest step at the limits, and two to spare.
+  std::uint64_t cycles_needed(const StepLimits& l) const {
+    std::int64_t n = 0;
+    for (std::size_t m = 0; m < target_.size(); ++m) {
+      const std::int64_t d = std::int64_t{target_[m]} - hand_.sent_targets()[m];
+      const std::int64_t step = d > 0 ? l.close[m] : l.open[m];
+      n = std::max<std::int64_t>(n, (std::llabs(d) + step - 1) / step);
+    }
+    return static_cast<std::uint64_t>(n) + 2;
+  }
+
+ private:
+  BarrettHand& hand_;
+  core::MotorCounts target_{};
+};
+
+}  // namespace
+
 HwRunResult run_hw_task(BarrettHand& hand, core::Policy& policy,
                         std::span<const core::MotorCounts> trajectory, core::EventSink& events,
                         const core::TaskConfig& task, const RtConfig& rt,
@@ -86,10 +130,24 @@ HwRunResult run_hw_task(BarrettHand& hand, core::Policy& policy,
   result.realtime = apply_realtime(rt);
   HwTaskSession session(hand, policy, trajectory, events, task);
   RealClock clock;
-  session.start(clock.now_s());
   RtConfig paced = rt;
   paced.rate_hz = task.tactile_rate_hz;
   try {
+    if (!trajectory.empty()) {
+      Approach approach(hand, trajectory.front());
+      RtConfig bounded = paced;
+      bounded.max_cycles = approach.cycles_needed(session.step_limits());
+      const LoopStats moved = run_periodic(approach, clock, bounded, stop);
+      if (!approach.reached()) {
+        hand.make_safe();
+        result.interrupted = moved.stopped;
+        result.outcome.fault = hand.fault();
+        if (hand.fault()) result.outcome.end = core::TaskEnd::Fault;
+        result.timing = moved;
+        return result;
+      }
+    }
+    session.start(clock.now_s());
     result.timing = run_periodic(session, clock, paced, stop);
   } catch (...) {
     hand.make_safe();

@@ -126,7 +126,7 @@ TaskLogReplay replay_task_log(const CandumpLog& log, std::string_view source, co
         out.waypoints.push_back(m.counts);
         break;
       case MarkKind::Read:
-        if (!task) fail_at(source, hm.line, "read mark before the task mark");
+        if (!task) break;  // the start-up's and the approach's cycles are not the task's
         if (in_window) fail_at(source, window_line, "read window never closed");
         in_window = true;
         window_t = m.t;
@@ -134,6 +134,7 @@ TaskLogReplay replay_task_log(const CandumpLog& log, std::string_view source, co
         cycle.begin();
         break;
       case MarkKind::WindowEnd: {
+        if (!task) break;
         if (!in_window) fail_at(source, hm.line, "window-end without a read");
         in_window = false;
         ++out.cycles;

@@ -49,12 +49,12 @@ TEST(HwTask, SteadyGraspCompletesAndCommandsEveryWaypoint) {
   TaskRig r;
   r.hand.start();
   r.press_all(20.0);
-  const auto result = r.go({{1000, 1000, 1000, 0}, {2000, 2000, 2000, 0}, {3000, 3100, 3200, 0}});
+  const auto result = r.go({{1000, 1000, 1000, 0}, {2000, 2000, 2000, 0}, {3000, 2900, 2800, 0}});
   EXPECT_EQ(result.outcome.end, core::TaskEnd::Completed);
   EXPECT_EQ(result.outcome.waypoints_done, 3u);
   EXPECT_FALSE(result.interrupted);
   // The last waypoint reached the pucks before the end...
-  EXPECT_EQ(r.model.counts[2], 3200);
+  EXPECT_EQ(r.model.counts[2], 2800);
   // ...and the hand was made safe: MT 0.2 N*m * 20000 / 125 = 32.
   EXPECT_EQ(r.emulator.property(Motor::F1, Prop::MT), 32);
   EXPECT_GE(result.timing.cycles.size(), 3u);

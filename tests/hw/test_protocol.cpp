@@ -252,5 +252,12 @@ TEST(PropertyTables, ByFirmwareVersion) {
   EXPECT_EQ(v175.find(127), Prop::Count);
 }
 
+// The README's manual stop after a killed host: SET MODE = IDLE to F1, as make_safe sends it.
+TEST(PuckProtocol, ManualIdleFrameOfTheReadme) {
+  const CanFrame f =
+      encode_set(host_to_node(puck_of(core::Motor::F1)), 8, mode::kIdle, SetWidth::Bits32);
+  EXPECT_EQ(f, make_frame(0x00B, {0x88, 0x00, 0x00, 0x00, 0x00, 0x00}));
+}
+
 }  // namespace
 }  // namespace fingerbench::hw

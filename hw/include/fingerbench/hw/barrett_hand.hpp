@@ -21,6 +21,7 @@
 #include "fingerbench/core/hand.hpp"
 #include "fingerbench/hw/bus_load.hpp"
 #include "fingerbench/hw/can_bus.hpp"
+#include "fingerbench/hw/motion_limits.hpp"
 #include "fingerbench/hw/property_table.hpp"
 #include "fingerbench/hw/tactile_protocol.hpp"
 #include "fingerbench/hw/watchdog.hpp"
@@ -56,6 +57,10 @@ struct BarrettHandConfig {
   // Torque (N*m at the proximal joint; MT = tau * IPNM / 125). Every SET MT, on all four pucks,
   // is capped at max_mt puck units: the pucks' rated (default) MT, 2200 (fact sheet 2.8).
   std::int32_t max_mt = 2200;
+  // Motion: the pucks' maximum close and open velocities (MCV, MOV), counts/ms; they bound the
+  // step of the position target per cycle (motion_limits.hpp) once set_step_limits() is called.
+  int close_velocity = 200;
+  int open_velocity = 200;
   double initial_torque_nm = 0.35;
   double torque_ceiling_nm = 2.5;  // a request above it is a TorqueOverLimit fault
   double safe_torque_nm = 0.2;
@@ -116,6 +121,12 @@ class BarrettHand final : public core::Hand {
   const BarrettHandConfig& config() const { return config_; }
   // The last decode error, for messages ("583#81: wrong DLC: ..."); empty when none.
   const std::string& last_decode_error() const { return last_decode_error_; }
+  // From now on every cycle's SET P moves each target at most this far from the last one sent
+  // (the first from the position measured at start-up); the queued target is kept, so a far
+  // target is approached over several cycles.
+  void set_step_limits(const StepLimits& limits) { step_limits_ = limits; }
+  // The last position targets sent (the measured positions until the first SET P).
+  const core::MotorCounts& sent_targets() const { return sent_p_; }
   // Writes a host mark into the bus's log when it takes marks (host_marks.hpp).
   bool takes_marks() const { return bus_.takes_marks(); }
   void annotate(std::string_view mark) { bus_.annotate(mark); }
@@ -165,6 +176,8 @@ class BarrettHand final : public core::Hand {
   std::array<FullPadAssembler, core::kMotorCount> pads_{};
   core::FingerValues torque_nm_{};
   std::array<std::optional<std::int32_t>, core::kMotorCount> pending_p_{};
+  core::MotorCounts sent_p_{};
+  std::optional<StepLimits> step_limits_;
   core::MotorCounts last_target_{};  // the trajectory's last target, before squeeze offsets
   bool has_target_ = false;
   std::array<std::optional<std::int32_t>, core::kFingerCount> pending_mt_{};

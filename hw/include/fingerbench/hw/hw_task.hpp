@@ -10,6 +10,7 @@
 #include "fingerbench/core/task_loop.hpp"
 #include "fingerbench/core/waypoints.hpp"
 #include "fingerbench/hw/barrett_hand.hpp"
+#include "fingerbench/hw/motion_limits.hpp"
 #include "fingerbench/hw/rt_loop.hpp"
 
 namespace fingerbench::hw {
@@ -40,6 +41,8 @@ class HwTaskSession final : public PhasedTask {
   const core::TaskLoop& loop() const { return loop_; }
   // When the next read cycle is due (the start plus one period per cycle read).
   double next_read_s() const { return start_s_ + static_cast<double>(cycles_) * period_s_; }
+  // The per-cycle step limits the session set on the hand (BarrettHandConfig's velocities).
+  const StepLimits& step_limits() const { return limits_; }
   // Cycles the policy waited through for want of a new tactile frame.
   std::uint64_t waits() const { return waits_; }
 
@@ -55,6 +58,7 @@ class HwTaskSession final : public PhasedTask {
   core::TaskConfig task_;
   core::TaskLoop loop_;
   std::size_t marked_waypoints_ = 0;
+  StepLimits limits_;
   double start_s_ = 0.0;
   double period_s_;
   std::uint64_t cycles_ = 0;    // reads since the start
@@ -69,7 +73,9 @@ struct HwRunResult {
   bool interrupted = false;
 };
 
-// `hand` must be started. Applies the real-time settings to the calling thread.
+// `hand` must be started. Applies the real-time settings to the calling thread. The fingers are
+// first moved to the first waypoint within the step limits (a bounded-velocity move from where
+// they are); a fault or a stop during that move ends the run before the task.
 HwRunResult run_hw_task(BarrettHand& hand, core::Policy& policy,
                         std::span<const core::MotorCounts> trajectory, core::EventSink& events,
                         const core::TaskConfig& task, const RtConfig& rt,

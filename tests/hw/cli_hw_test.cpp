@@ -1,5 +1,7 @@
 // `fingerbench hw run --emulate --log` and `fingerbench hw replay` end to end: the replay of the
-// run's log ends as the run did; log errors name FILE:LINE:COLUMN; a directory is refused.
+// run's log ends as the run did; log errors name FILE:LINE:COLUMN; a directory is refused; a
+// trajectory too fast for the pucks and an unconfirmed --no-home are refused before anything
+// moves.
 #include <sys/wait.h>
 
 #include <cstdio>
@@ -33,7 +35,7 @@ std::string slurp(const fs::path& p) {
   return s.str();
 }
 
-class CliHwReplay : public ::testing::Test {
+class CliHw : public ::testing::Test {
  protected:
   void SetUp() override {
     dir_ = fs::temp_directory_path() /
@@ -63,7 +65,7 @@ class CliHwReplay : public ::testing::Test {
   fs::path dir_;
 };
 
-TEST_F(CliHwReplay, TheReplayOfAnEmulatedRunEndsAsTheRun) {
+TEST_F(CliHw, TheReplayOfAnEmulatedRunEndsAsTheRun) {
   const std::string log = path("run.log");
   const CliResult live = run("hw run --emulate --no-rt --trajectory '" +
                              (kExamples / "trajectory-cylinder.csv").string() + "'" + thresholds() +
@@ -102,18 +104,40 @@ TEST_F(CliHwReplay, TheReplayOfAnEmulatedRunEndsAsTheRun) {
   EXPECT_GT(hw.at("final_positions").at(0).get<int>(), 0);
 }
 
-TEST_F(CliHwReplay, ADirectoryAsLogSaysSo) {
+TEST_F(CliHw, ADirectoryAsLogSaysSo) {
   const CliResult r = run("hw replay '" + dir_.string() + "'" + thresholds());
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_NE(r.err.find(dir_.string() + ": is a directory"), std::string::npos) << r.err;
 }
 
-TEST_F(CliHwReplay, ABadLineIsNamedWithFileLineAndColumn) {
+TEST_F(CliHw, ABadLineIsNamedWithFileLineAndColumn) {
   const std::string log = path("bad.log");
   std::ofstream(log) << "# a comment\n(1.000000) can0 405#30\n(1.000100) can0 405#3G\n";
   const CliResult r = run("hw replay '" + log + "'" + thresholds());
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_NE(r.err.find(log + ":3:22: data is not hex"), std::string::npos) << r.err;
+}
+
+TEST_F(CliHw, ATrajectoryTooFastForThePucksIsRefusedBeforeAnythingMoves) {
+  const std::string trajectory = path("fast.csv"), log = path("fast.log");
+  // 30 Hz and MCV 200 counts/ms: at most 6666 counts closer per cycle.
+  std::ofstream(trajectory) << "F1,F2,F3,SPREAD\n1000,1000,1000,0\n7666,1000,1000,0\n"
+                               "7666,1000,1000,0\n14333,1000,1000,0\n";
+  const CliResult r = run("hw run --emulate --no-rt --trajectory '" + trajectory + "'" +
+                          thresholds() + " --log '" + log + "'");
+  EXPECT_EQ(r.exit_code, 1) << r.out;
+  EXPECT_NE(r.err.find(trajectory + ": waypoint 4 (line 5): F1 steps +6667 counts in one cycle"),
+            std::string::npos)
+      << r.err;
+  EXPECT_FALSE(fs::exists(log)) << "the bus was opened";
+  EXPECT_FALSE(fs::exists(log + ".tmp")) << "the bus was opened";
+}
+
+TEST_F(CliHw, NoHomeOnARealBusNeedsConfirmation) {
+  const CliResult r = run("hw run --can fb-no-such-can0 --no-home --trajectory '" +
+                          (kExamples / "trajectory-cylinder.csv").string() + "'" + thresholds());
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("--confirm-homed"), std::string::npos) << r.err;
 }
 
 }  // namespace
