@@ -97,8 +97,12 @@ class Approach final : public PhasedTask {
       target_[m] = std::clamp(target[m], c.command_min[m], c.command_max[m]);
   }
   void read(double now_s) override { hand_.read_cycle(now_s); }
-  bool decide(double) override { return !hand_.fault() && hand_.sent_targets() != target_; }
+  bool decide(double) override {
+    moving_ = !hand_.fault() && hand_.sent_targets() != target_;
+    return moving_;
+  }
   void command() override {
+    if (!moving_) return;  // run_periodic commands after the last decide too
     hand_.command_positions(target_);
     hand_.command_cycle();
   }
@@ -118,6 +122,7 @@ class Approach final : public PhasedTask {
  private:
   BarrettHand& hand_;
   core::MotorCounts target_{};
+  bool moving_ = false;
 };
 
 }  // namespace
