@@ -24,6 +24,7 @@
 #include "fingerbench/hw/loopback_bus.hpp"
 #include "fingerbench/hw/motion_limits.hpp"
 #include "fingerbench/hw/puck_emulator.hpp"
+#include "fingerbench/hw/puck_protocol.hpp"
 #include "fingerbench/hw/socketcan_bus.hpp"
 #include "fingerbench/hw/task_log_replay.hpp"
 #include "fingerbench/io/files.hpp"
@@ -111,6 +112,9 @@ void add_bus_options(ArgParser& p) {
          "back is outside the homed range, and on a real bus without --confirm-homed");
   p.flag("--confirm-homed", "with --no-home on --can: the hand was homed since it powered up");
   p.flag("--no-rt", "do not ask for SCHED_FIFO and locked memory");
+  p.option("--max-mt", "N",
+           "cap on every SET MT (puck units, all four pucks); default the pucks' rated value",
+           std::to_string(hw::BarrettHandConfig{}.max_mt));
   p.option("--read-window", "MS",
            "longest wait per cycle for the positions and pads (ms, below the period); the\n"
            "default suits a real hand, a slow emulator (qemu guest) needs more",
@@ -127,6 +131,11 @@ double positive(const Args& args, const char* option) {
 
 hw::BarrettHandConfig hand_config(const Args& args, double rate_hz) {
   hw::BarrettHandConfig c;
+  const std::int64_t max_mt = args.integer("--max-mt");
+  if (max_mt < 1 || max_mt > hw::kPackedTorqueMax)
+    throw UsageError("--max-mt must be 1.." + std::to_string(hw::kPackedTorqueMax) +
+                     " puck units, not " + args.get("--max-mt"));
+  c.max_mt = static_cast<std::int32_t>(max_mt);
   c.initialise = !args.flag("--no-home");
   if (!c.initialise && !args.flag("--emulate") && !args.flag("--confirm-homed"))
     throw UsageError(

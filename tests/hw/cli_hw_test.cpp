@@ -140,4 +140,11 @@ TEST_F(CliHw, NoHomeOnARealBusNeedsConfirmation) {
   EXPECT_NE(r.err.find("--confirm-homed"), std::string::npos) << r.err;
 }
 
+TEST_F(CliHw, MaxMtAboveThePackedRangeIsAUsageError) {
+  const CliResult r = run("hw loop-timing --emulate --no-rt --cycles 1 --max-mt 9000");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("--max-mt must be 1..8191"), std::string::npos) << r.err;
+  EXPECT_EQ(run("hw loop-timing --emulate --no-rt --cycles 1 --max-mt 1500").exit_code, 0);
+}
+
 }  // namespace
