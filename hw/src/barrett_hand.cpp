@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "fingerbench/core/kinematics.hpp"
+#include "fingerbench/hw/host_marks.hpp"
 #include "fingerbench/hw/puck_protocol.hpp"
 
 namespace fingerbench::hw {
@@ -35,11 +36,16 @@ BarrettHand::BarrettHand(CanBus& bus, const BarrettHandConfig& config)
   torque_nm_.fill(config.initial_torque_nm);
 }
 
-std::int32_t BarrettHand::torque_to_mt(int finger, double torque_nm) const {
+std::int32_t BarrettHand::motor_torque_to_mt(Motor m, double torque_nm) const {
   // libbarrett: puck torque = N*m * IPNM / 125 at the proximal joint of a finger (fact sheet 1.4).
-  const PuckInfo& p = pucks_[static_cast<std::size_t>(finger - 1)];
+  const PuckInfo& p = pucks_[static_cast<std::size_t>(m)];
   const double mt = std::round(std::max(0.0, torque_nm) * p.ipnm / 125.0);
-  return static_cast<std::int32_t>(std::min(mt, double{kPackedTorqueMax}));
+  const double cap = std::min<double>(kPackedTorqueMax, std::max<std::int32_t>(0, config_.max_mt));
+  return static_cast<std::int32_t>(std::min(mt, cap));
+}
+
+std::int32_t BarrettHand::torque_to_mt(int finger, double torque_nm) const {
+  return motor_torque_to_mt(static_cast<Motor>(finger - 1), torque_nm);
 }
 
 void BarrettHand::send_frame(const CanFrame& f) {
@@ -151,6 +157,8 @@ void BarrettHand::read_cycle(double now_s) {
     if (id && id.value.group && motor_of_puck(id.value.from, motor))
       obs.heard[static_cast<std::size_t>(motor)] = true;
   }
+  const bool marks = bus_.takes_marks();
+  if (marks) bus_.annotate(format_time_mark(MarkKind::Read, now_s));
   bool any_pad = false;
   for (std::size_t m = 0; m < pads_.size(); ++m) {
     pads_[m].reset();
@@ -182,13 +190,16 @@ void BarrettHand::read_cycle(double now_s) {
     }
   }
   obs.bus_off = obs.bus_off || bus_.state() == BusState::BusOff;
+  if (marks) bus_.annotate(format_window_end_mark(obs.bus_off));
   if (obs.bus_off) {
     // Frames seen before the bus went off may be partial; trust nothing of this cycle.
     obs.position_fresh.fill(false);
     obs.pad_fresh.fill(false);
   }
   if (!obs.bus_off) publish_tactile(now_s);
-  watchdog_.update(obs);
+  const bool had_fault = static_cast<bool>(watchdog_.fault());
+  const core::FaultStatus fault = watchdog_.update(obs);
+  if (marks && fault && !had_fault) bus_.annotate(format_fault_mark(fault));
 }
 
 void BarrettHand::command_cycle() {
@@ -198,6 +209,11 @@ void BarrettHand::command_cycle() {
     pending_mt_.fill(std::nullopt);
     return;
   }
+  // Targets beyond a step limit stay queued and are approached cycle by cycle.
+  core::MotorCounts next = sent_p_;
+  for (std::size_t m = 0; m < next.size(); ++m)
+    if (pending_p_[m]) next[m] = *pending_p_[m];
+  if (step_limits_) next = limit_step(sent_p_, next, *step_limits_);
   for (const Motor motor : kMotors) {
     const auto m = static_cast<std::size_t>(motor);
     if (m < pending_mt_.size() && pending_mt_[m]) {
@@ -205,8 +221,9 @@ void BarrettHand::command_cycle() {
       pending_mt_[m].reset();
     }
     if (pending_p_[m]) {
-      set_property(motor, Prop::P, *pending_p_[m]);
-      pending_p_[m].reset();
+      set_property(motor, Prop::P, next[m]);
+      sent_p_[m] = next[m];
+      if (next[m] == *pending_p_[m]) pending_p_[m].reset();
     }
   }
 }
@@ -214,15 +231,20 @@ void BarrettHand::command_cycle() {
 void BarrettHand::make_safe() {
   pending_p_.fill(std::nullopt);
   pending_mt_.fill(std::nullopt);
+  const double safe = std::min(config_.safe_torque_nm, config_.torque_ceiling_nm);
+  for (int finger = 1; finger <= kFingerCount; ++finger)
+    torque_nm_[static_cast<std::size_t>(finger - 1)] = safe;
+  const auto lower_torque = [&] {
+    for (const Motor motor : kMotors)
+      set_property(motor, Prop::MT, motor_torque_to_mt(motor, safe));
+  };
   if (config_.safe_action == SafeAction::Idle) {
+    // Idle first: no puck is driven at the old torque while the others are being lowered.
     for (const Motor motor : kMotors) set_property(motor, Prop::MODE, mode::kIdle);
+    lower_torque();
     return;
   }
-  const double safe = std::min(config_.safe_torque_nm, config_.torque_ceiling_nm);
-  for (int finger = 1; finger <= kFingerCount; ++finger) {
-    torque_nm_[static_cast<std::size_t>(finger - 1)] = safe;
-    set_property(static_cast<Motor>(finger - 1), Prop::MT, torque_to_mt(finger, safe));
-  }
+  lower_torque();
   // Hold where the hand is, not where it was going.
   for (const Motor motor : kMotors) {
     const auto m = static_cast<std::size_t>(motor);

@@ -1,4 +1,4 @@
-#include "fingerbench/hw/sim_hand_model.hpp"
+#include "fingerbench/emu/sim_hand_model.hpp"
 
 #include <algorithm>
 #include <limits>
@@ -8,7 +8,7 @@
 #include "fingerbench/sim/scene.hpp"
 #include "fingerbench/sim/sim_hand.hpp"
 
-namespace fingerbench::hw {
+namespace fingerbench::emu {
 namespace {
 
 // Pad i is read through the puck of motor i: F1..F3 tips on the finger pucks, palm on the spread
@@ -17,7 +17,7 @@ void check_layout(const core::TactileLayout& layout) {
   const auto pads = layout.pads();
   bool ok = pads.size() == 4;
   for (std::size_t i = 0; ok && i < pads.size(); ++i) {
-    ok = pads[i].tactel_count() == kCellsPerPad &&
+    ok = pads[i].tactel_count() == hw::kCellsPerPad &&
          (i < 3 ? pads[i].finger == static_cast<int>(i) + 1 : pads[i].site == core::PadSite::Palm);
   }
   if (!ok)
@@ -72,7 +72,7 @@ std::int32_t SimHandModel::position_counts(int motor) {
   return hand_.positions()[static_cast<std::size_t>(motor)];
 }
 
-void SimHandModel::pad_pressures_kpa(int motor, std::span<double, kCellsPerPad> out) {
+void SimHandModel::pad_pressures_kpa(int motor, std::span<double, hw::kCellsPerPad> out) {
   check_motor(motor);
   const core::TactelRange r = hand_.tactile_layout().pad_range(static_cast<std::size_t>(motor));
   const std::vector<double>& p = hand_.tactile().pressures_kpa;
@@ -87,6 +87,10 @@ void SimHandModel::command_position(int motor, std::int32_t counts) {
 
 void SimHandModel::set_torque_limit_mt(int motor, std::int32_t mt) {
   check_motor(motor);
+  // A puck the host has put from PID into IDLE drives nothing: its MT matters only if the host
+  // enters PID again (make_safe lowers MT after idling; the worm drive keeps the squeeze).
+  const auto i = static_cast<std::size_t>(motor);
+  if (idled_[i]) return;
   // The spread's torque is not a grasp parameter in the simulator (fixed spread drive torque).
   if (motor == 3) return;
   hand_.set_torque_limit(motor + 1, mt_to_nm(mt < 0 ? 0 : mt));
@@ -96,7 +100,9 @@ void SimHandModel::set_mode(int motor, int mode) {
   check_motor(motor);
   // IDLE: the worm drive holds the fingers where they are, the squeeze included; PID: holds the
   // present targets. Both keep the simulated drive's targets and limits as they are.
-  modes_[static_cast<std::size_t>(motor)] = mode;
+  const auto i = static_cast<std::size_t>(motor);
+  idled_[i] = mode == hw::mode::kIdle && (modes_[i] != hw::mode::kIdle || idled_[i]);
+  modes_[i] = mode;
 }
 
 void SimHandModel::home(int motor) {
@@ -104,4 +110,4 @@ void SimHandModel::home(int motor) {
   ++homes_;
 }
 
-}  // namespace fingerbench::hw
+}  // namespace fingerbench::emu
