@@ -1,4 +1,5 @@
 #include "fingerbench/bench/report.hpp"
+#include "fingerbench/bench/report_document.hpp"
 #include "fingerbench/bench/tables.hpp"
 
 #include <algorithm>
@@ -156,6 +157,9 @@ std::function<std::string(const std::string&)> friction_binning(
   };
 }
 
+// A header's interval note, with no-break spaces: a narrow column breaks before it, not inside.
+std::string with_ci(const char* rate) { return std::string(rate) + " [95\u00a0%\u00a0CI]"; }
+
 std::string fixed(double v, int digits) {
   if (!std::isfinite(v)) return "–";
   char text[64];
@@ -163,13 +167,18 @@ std::string fixed(double v, int digits) {
   return text;
 }
 
+// "52.8 [37.0–68.0]": compact, and without a space inside the interval to break it at.
 std::string rate(const Proportion& p) {
-  return fixed(100.0 * p.estimate, 1) + " [" + fixed(100.0 * p.low, 1) + ", " +
+  return fixed(100.0 * p.estimate, 1) + " [" + fixed(100.0 * p.low, 1) + "–" +
          fixed(100.0 * p.high, 1) + "]";
 }
 
-// The first section: the rates against the swept planner error and path length.
+// The first section: the rates against the swept planner error and path length; its tables come
+// after every figure.
 constexpr const char* kOutcomeAxesTitle = "Outcomes against planner error and path length";
+constexpr const char* kAxisTablesTitle = "Rates against planner error and path length";
+constexpr const char* kHeatmapsTitle = "Outcomes per policy and swept axis";
+constexpr const char* kOtherPlotsTitle = "More plots";
 
 std::string axis_caption(const OutcomeAxes& a) {
   std::string text =
@@ -185,9 +194,9 @@ std::string axis_caption(const OutcomeAxes& a) {
 std::vector<std::string> axis_header(const std::string& level) {
   std::vector<std::string> h{"policy"};
   if (!level.empty()) h.push_back(level);
-  for (const char* c :
-       {"n", "success % [95 % CI]", "stop % [95 % CI]", "drop % [95 % CI]", "errors"})
-    h.emplace_back(c);
+  for (auto c : {std::string("n"), with_ci("success %"), with_ci("stop %"), with_ci("drop %"),
+                 std::string("errors")})
+    h.push_back(std::move(c));
   return h;
 }
 
@@ -240,12 +249,12 @@ std::vector<std::string> group_header(bool detailed) {
     h.emplace_back("object");
     h.emplace_back("friction");
   }
+  h.emplace_back("n");
+  for (const char* c : {"success %", "stop %", "drop %"}) h.push_back(with_ci(c));
   for (const char* c :
-       {"n", "success % [95 % CI]", "stop % [95 % CI]", "drop % [95 % CI]", "timeouts", "faults",
-        "errors", "median slip (mm)", "median goal error (mm)", "median peak pressure (kPa)",
-        "readjustments / trial"}) {
+       {"timeouts", "faults", "errors", "median slip (mm)", "median goal error (mm)",
+        "median peak pressure (kPa)", "readjustments / trial"})
     h.emplace_back(c);
-  }
   return h;
 }
 
@@ -276,21 +285,15 @@ std::vector<std::vector<std::string>> group_rows(const std::vector<GroupSummary>
   return rows;
 }
 
-// Markdown emphasis and code marks dropped, for the HTML report.
-std::string plain_text(std::string text) {
-  std::erase(text, '*');
-  std::erase(text, '`');
-  return text;
-}
-
 std::vector<std::string> stop_header(bool detailed) {
   std::vector<std::string> h{"policy"};
   if (detailed) h.emplace_back("object");
-  for (const char* c :
-       {"stops", "evaluated", "justified % [95 % CI]", "justified", "unjustified",
-        "counterfactual drops", "median counterfactual slip (mm)", "not evaluated", "not asked"}) {
+  h.emplace_back("stops");
+  h.emplace_back("evaluated");
+  h.push_back(with_ci("justified %"));
+  for (const char* c : {"justified", "unjustified", "counterfactual drops",
+                        "median counterfactual slip (mm)", "not evaluated", "not asked"})
     h.emplace_back(c);
-  }
   return h;
 }
 
@@ -506,135 +509,98 @@ ReportData compute_report(const std::filesystem::path& db_path) {
   return d;
 }
 
-std::string report_markdown(const ReportData& d, const std::vector<Plot>& plots,
-                            const std::vector<Figure>& figures) {
-  std::ostringstream out;
-  out << "# fingerbench report: " << d.identity.name << "\n\n" << summary_line(d) << "\n\n";
+ReportDocument report_document(const ReportData& d, const std::vector<Plot>& plots,
+                               const std::vector<Figure>& figures) {
+  ReportDocument doc;
+  doc.title = "fingerbench report: " + d.identity.name;
+  doc.paragraph(summary_line(d));
   if (!d.identity.swept_keys.empty()) {
-    out << "Swept keys: ";
-    for (std::size_t i = 0; i < d.identity.swept_keys.size(); ++i) {
-      out << (i ? ", " : "") << "`" << d.identity.swept_keys[i] << "`";
-    }
-    out << ".\n\n";
+    std::string keys;
+    for (const auto& k : d.identity.swept_keys)
+      keys += (keys.empty() ? "" : ", ") + ("`" + k + "`");
+    doc.paragraph("Swept keys: " + keys + ".");
   }
-  out << kDefinitions << "\n\n## " << kOutcomeAxesTitle << "\n\n";
+  doc.paragraph(kDefinitions);
+
+  // The figures first, then the tables behind them.
   const Plot* axes_plot = outcome_axes_plot(plots);
+  doc.section(kOutcomeAxesTitle);
   if (!d.outcome_axes.skip_reason.empty()) {
-    out << "No figure: " << d.outcome_axes.skip_reason << ".\n";
+    doc.paragraph("No figure: " + d.outcome_axes.skip_reason + ".");
+  } else if (axes_plot != nullptr) {
+    doc.image(axes_plot->file, axes_plot->title, axis_caption(d.outcome_axes));
   } else {
-    if (axes_plot != nullptr) {
-      out << "![" << axes_plot->title << "](" << axes_plot->file << ")\n\n";
-    }
-    out << axis_caption(d.outcome_axes) << "\n";
-    for (const auto& t : axis_tables(d.outcome_axes)) {
-      out << "\n### " << t.title << "\n\n" << markdown_table(t.header, t.rows);
+    doc.paragraph(
+        "No figure (the report was drawn without plots); its rates are in the tables "
+        "of the section \"" +
+        std::string(kAxisTablesTitle) + "\".");
+  }
+  std::vector<const Plot*> heatmaps, others;
+  for (const auto& p : plots) {
+    if (&p == axes_plot) continue;
+    (p.file.starts_with("plots/heatmap_") ? heatmaps : others).push_back(&p);
+  }
+  for (const auto& [title, group] :
+       {std::pair{kHeatmapsTitle, &heatmaps}, std::pair{kOtherPlotsTitle, &others}}) {
+    if (group->empty()) continue;
+    doc.section(title);
+    for (const Plot* p : *group) {
+      doc.subsection(p->title);
+      doc.image(p->file, p->title, p->caption);
     }
   }
-  out << "\n## By policy\n\n"
-      << markdown_table(group_header(false), group_rows(d.by_policy, false))
-      << "\n## By policy, object and friction\n\n"
-      << markdown_table(group_header(true), group_rows(d.by_policy_object_friction, true));
-  out << "\n## Stop quality\n\n" << stop_explanation(d) << "\n\n";
+
+  if (d.outcome_axes.skip_reason.empty()) {
+    doc.section(kAxisTablesTitle);
+    doc.paragraph(axis_caption(d.outcome_axes));
+    for (auto& t : axis_tables(d.outcome_axes)) {
+      doc.subsection(t.title);
+      doc.table(std::move(t.header), std::move(t.rows));
+    }
+  }
+  doc.section("By policy");
+  doc.table(group_header(false), group_rows(d.by_policy, false));
+  doc.section("By policy, object and friction");
+  doc.table(group_header(true), group_rows(d.by_policy_object_friction, true));
+  doc.section("Stop quality");
+  doc.paragraph(stop_explanation(d));
   if (d.stops_by_policy_object.empty()) {
-    out << "No trial stopped.\n";
+    doc.paragraph("No trial stopped.");
   } else {
-    out << "### By policy\n\n"
-        << markdown_table(stop_header(false), stop_rows(d.stops_by_policy, false))
-        << "\n### By policy and object\n\n"
-        << markdown_table(stop_header(true), stop_rows(d.stops_by_policy_object, true));
+    doc.subsection("By policy");
+    doc.table(stop_header(false), stop_rows(d.stops_by_policy, false));
+    doc.subsection("By policy and object");
+    doc.table(stop_header(true), stop_rows(d.stops_by_policy_object, true));
     if (!d.stop_notes.empty()) {
-      out << "\nWhy stops were not evaluated:\n\n";
-      for (const auto& [note, n] : d.stop_notes) out << "* " << n << " × " << note << "\n";
-    }
-  }
-  if (!plots.empty()) {
-    out << "\n## Plots\n";
-    for (const auto& p : plots) {
-      if (&p == axes_plot) continue;
-      out << "\n### " << p.title << "\n\n![" << p.title << "](" << p.file << ")\n\n"
-          << p.caption << "\n";
+      doc.paragraph("Why stops were not evaluated:");
+      std::vector<std::string> items;
+      for (const auto& [note, n] : d.stop_notes) items.push_back(std::to_string(n) + " × " + note);
+      doc.bullets(std::move(items));
     }
   }
   if (!figures.empty()) {
-    out << "\n## Chosen trials (Figure 6 layout)\n\n" << kFigureIntro << "\n";
+    doc.section("Chosen trials (Figure 6 layout)");
+    doc.paragraph(kFigureIntro);
     for (const auto& f : figures) {
-      out << "\n### " << f.title << "\n\n![" << f.title << "](" << f.file << ")\n\n"
-          << f.caption << "\n";
+      doc.subsection(f.title);
+      doc.image(f.file, f.title, f.caption);
     }
   }
-  out << "\n## Runs (provenance)\n\n" << markdown_table(experiment_header(), experiment_rows(d));
-  return out.str();
+  doc.section("Runs (provenance)");
+  doc.table(experiment_header(), experiment_rows(d),
+            {"shard", "status", "started", "finished", "git revision", "host", "CPU", "compiler",
+             "Bullet", "fingerbench"});
+  return doc;
+}
+
+std::string report_markdown(const ReportData& d, const std::vector<Plot>& plots,
+                            const std::vector<Figure>& figures) {
+  return render_markdown(report_document(d, plots, figures));
 }
 
 std::string report_html(const ReportData& d, const std::vector<Plot>& plots,
                         const std::vector<Figure>& figures) {
-  std::ostringstream out;
-  const auto title = html_escape("fingerbench report: " + d.identity.name);
-  const std::string summary = "Sweep <b>" + html_escape(d.identity.name) + "</b> (plan " +
-                              d.identity.plan_hash + "): " + std::to_string(d.stored_trials) +
-                              " of " + std::to_string(d.identity.plan_trials) +
-                              " trials stored, from <code>" + html_escape(d.database) + "</code>.";
-  out << "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<title>" << title
-      << "</title>\n<style>\nbody{font-family:sans-serif;max-width:1200px;margin:2em auto;"
-         "padding:0 1em;color:#222}\ntable{border-collapse:collapse;margin:1em 0;font-size:90%}\n"
-         "th,td{border:1px solid #ccc;padding:3px 8px;text-align:right}\n"
-         "th:first-child,td:first-child{text-align:left}\nthead{background:#eee}\n"
-         "img{max-width:100%;border:1px solid #ddd}\n</style>\n</head>\n<body>\n<h1>"
-      << title << "</h1>\n<p>" << summary << "</p>\n<p>" << html_escape(kDefinitions)
-      << "</p>\n<h2>" << kOutcomeAxesTitle << "</h2>\n";
-  const Plot* axes_plot = outcome_axes_plot(plots);
-  if (!d.outcome_axes.skip_reason.empty()) {
-    out << "<p>No figure: " << html_escape(d.outcome_axes.skip_reason) << ".</p>\n";
-  } else {
-    if (axes_plot != nullptr) {
-      out << "<figure><img src=\"" << html_escape(axes_plot->file) << "\" alt=\""
-          << html_escape(axes_plot->title) << "\"></figure>\n";
-    }
-    out << "<p>" << html_escape(axis_caption(d.outcome_axes)) << "</p>\n";
-    for (const auto& t : axis_tables(d.outcome_axes)) {
-      out << "<h3>" << html_escape(t.title) << "</h3>\n" << html_table(t.header, t.rows);
-    }
-  }
-  out << "<h2>By policy</h2>\n"
-      << html_table(group_header(false), group_rows(d.by_policy, false))
-      << "<h2>By policy, object and friction</h2>\n"
-      << html_table(group_header(true), group_rows(d.by_policy_object_friction, true));
-  out << "<h2>Stop quality</h2>\n<p>" << html_escape(plain_text(stop_explanation(d))) << "</p>\n";
-  if (d.stops_by_policy_object.empty()) {
-    out << "<p>No trial stopped.</p>\n";
-  } else {
-    out << "<h3>By policy</h3>\n"
-        << html_table(stop_header(false), stop_rows(d.stops_by_policy, false))
-        << "<h3>By policy and object</h3>\n"
-        << html_table(stop_header(true), stop_rows(d.stops_by_policy_object, true));
-    if (!d.stop_notes.empty()) {
-      out << "<p>Why stops were not evaluated:</p>\n<ul>\n";
-      for (const auto& [note, n] : d.stop_notes)
-        out << "<li>" << n << " × " << html_escape(note) << "</li>\n";
-      out << "</ul>\n";
-    }
-  }
-  if (!plots.empty()) {
-    out << "<h2>Plots</h2>\n";
-    for (const auto& p : plots) {
-      if (&p == axes_plot) continue;
-      out << "<h3>" << html_escape(p.title) << "</h3>\n<figure><img src=\"" << html_escape(p.file)
-          << "\" alt=\"" << html_escape(p.title) << "\"><figcaption>" << html_escape(p.caption)
-          << "</figcaption></figure>\n";
-    }
-  }
-  if (!figures.empty()) {
-    out << "<h2>Chosen trials (Figure 6 layout)</h2>\n<p>" << html_escape(plain_text(kFigureIntro))
-        << "</p>\n";
-    for (const auto& f : figures) {
-      out << "<h3>" << html_escape(f.title) << "</h3>\n<figure><img src=\"" << html_escape(f.file)
-          << "\" alt=\"" << html_escape(f.title) << "\"><figcaption>" << html_escape(f.caption)
-          << "</figcaption></figure>\n";
-    }
-  }
-  out << "<h2>Runs (provenance)</h2>\n"
-      << html_table(experiment_header(), experiment_rows(d)) << "</body>\n</html>\n";
-  return out.str();
+  return render_html(report_document(d, plots, figures));
 }
 
 ReportData write_report(const std::filesystem::path& db, const std::filesystem::path& out_dir,

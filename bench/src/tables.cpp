@@ -51,13 +51,22 @@ std::string html_escape(const std::string& s) {
 }
 
 std::string html_table(const std::vector<std::string>& header,
-                       const std::vector<std::vector<std::string>>& rows) {
+                       const std::vector<std::vector<std::string>>& rows,
+                       const std::vector<std::string>& text_columns) {
+  std::vector<bool> text(header.size());
+  for (std::size_t i = 0; i < header.size(); ++i)
+    text[i] = std::find(text_columns.begin(), text_columns.end(), header[i]) != text_columns.end();
+  auto open = [&](const char* tag, std::size_t column) {
+    return std::string("<") + tag +
+           (column < text.size() && text[column] ? " class=\"text\">" : ">");
+  };
   std::string out = "<table>\n<thead><tr>";
-  for (const auto& h : header) out += "<th>" + html_escape(h) + "</th>";
+  for (std::size_t i = 0; i < header.size(); ++i)
+    out += open("th", i) + html_escape(header[i]) + "</th>";
   out += "</tr></thead>\n<tbody>\n";
   for (const auto& r : rows) {
     out += "<tr>";
-    for (const auto& c : r) out += "<td>" + html_escape(c) + "</td>";
+    for (std::size_t i = 0; i < r.size(); ++i) out += open("td", i) + html_escape(r[i]) + "</td>";
     out += "</tr>\n";
   }
   return out + "</tbody>\n</table>\n";

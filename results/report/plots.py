@@ -11,17 +11,17 @@ Writes PNGs into DIR and, with --manifest, a JSON list of {file, title, caption}
                            the swept planner error and path length, from the rates that
                            `fingerbench report` computed (--outcome-axes); none when it found
                            neither axis
+  heatmap_policy__KEY.png  success, stop and drop rate per policy and level of each swept axis
+                           (its zipped companions, e.g. an object's presentation, left out)
   success_vs_friction.png  success rate (95 % Wilson interval) against friction, one line per policy
   slip_by_policy.png       distribution of slip per policy (box plot, points beyond the whiskers)
   stop_quality.png         justified, unjustified and not evaluated stops per policy
-  heatmap_A__B.png         success rate over every pair of swept axes (up to 6 pairs)
 Reads only the database (or CSV); needs matplotlib and numpy (Debian's python3-matplotlib).
 The Figure-6 plots of chosen trials are drawn by results/plots/figure6.py (`fingerbench report`
 writes their folders).
 """
 import argparse
 import csv
-import itertools
 import json
 import math
 import os
@@ -36,7 +36,6 @@ import matplotlib.pyplot as plt  # noqa: E402  (after the backend choice)
 import numpy as np  # noqa: E402
 
 Z95 = 1.959963984540054
-MAX_HEATMAPS = 6
 MAX_LEVELS = 12  # numeric axes with more distinct values (random axes) are binned
 BINS = 10
 STOP_OUTCOMES = ("weak_contact_stop", "pressure_change_stop")
@@ -317,41 +316,132 @@ def value_of(t, row, key):
     return row["params"].get(key)
 
 
-def plot_heatmaps(t, out):
-    keys = [k for k in t.swept if k != "seed"
-            and len({value_of(t, r, k) for r in t.rows}) > 1]
-    for a, b in list(itertools.combinations(keys, 2))[:MAX_HEATMAPS]:
-        level_a = binning([value_of(t, r, a) for r in t.rows])
-        level_b = binning([value_of(t, r, b) for r in t.rows])
-        xs = sort_values({level_a(value_of(t, r, a)) for r in t.rows})
-        ys = sort_values({level_b(value_of(t, r, b)) for r in t.rows})
-        ok = np.zeros((len(ys), len(xs)))
-        n = np.zeros((len(ys), len(xs)))
-        xi = {v: i for i, v in enumerate(xs)}
-        yi = {v: i for i, v in enumerate(ys)}
+def vector_length_mm(text):
+    """"[x, y, z]" in metres -> its length in mm (how a path is swept), else None."""
+    text = (text or "").strip()
+    if not (text.startswith("[") and text.endswith("]")):
+        return None
+    parts = [as_number(x) for x in text[1:-1].split(",")]
+    if len(parts) != 3 or any(x is None for x in parts):
+        return None
+    return round(1e3 * math.sqrt(sum(x * x for x in parts)), 6)
+
+
+def is_function_of(t, a, b):
+    """True when every trial with the same value of key a has the same value of key b."""
+    seen = {}
+    for r in t.rows:
+        va, vb = value_of(t, r, a), value_of(t, r, b)
+        if seen.setdefault(va, vb) != vb:
+            return False
+    return True
+
+
+def heatmap_axes(t):
+    """The swept axes worth a policy x axis heatmap, in axis order, each with its companions:
+    the keys zipped with it (functions of its value, e.g. an object's presentation, a path's
+    step count), which would only repeat it. Policy and seed are no axes here; a random axis
+    (more than MAX_LEVELS values) has no companions, since any key is a function of it."""
+    axes = []  # [key, [companion keys]]
+    for k in t.swept:
+        if k in ("seed", "policy") or len({value_of(t, r, k) for r in t.rows}) < 2:
+            continue
+        owner = next((a for a in axes
+                      if len({value_of(t, r, a[0]) for r in t.rows}) <= MAX_LEVELS
+                      and is_function_of(t, a[0], k)), None)
+        if owner is None:
+            axes.append([k, []])
+        else:
+            owner[1].append(k)
+    return axes
+
+
+def axis_levels(t, key, titles):
+    """(level of a row, ordered levels, axis label, binned): numbers (binned when drawn at random) in
+    ascending order, or by growing size when all are <= 0 (an error that grows to the right, as
+    in the outcome figure); a path vector by its length in mm; text in plan order."""
+    raw = [value_of(t, r, key) for r in t.rows]
+    binned = len(set(raw)) > MAX_LEVELS
+    lengths = [vector_length_mm(v) for v in raw]
+    if all(x is not None for x in lengths):
+        def length(row):
+            return "%g" % vector_length_mm(value_of(t, row, key))
+        levels = sorted({length(r) for r in t.rows}, key=float)
+        return length, levels, titles.get(key, "%s (length, mm)" % key), False
+    level = binning(raw)
+    values = ordered(level(v) for v in raw)
+    if all(as_number(v) is not None for v in values):
+        numbers = [as_number(v) for v in values]
+        grows = max(numbers) <= 0
+        values = sorted(values, key=lambda v: (abs(as_number(v)), as_number(v)) if grows
+                        else as_number(v))
+    return (lambda row: level(value_of(t, row, key))), values, titles.get(key, key), binned
+
+
+def plot_policy_heatmaps(t, out, titles):
+    """One figure per swept axis: success, stop and drop rate per policy (rows) and level
+    (columns), pooled over every other axis and the seeds."""
+    policies = ordered(value_of(t, r, "policy") for r in t.rows)
+    for key, companions in heatmap_axes(t):
+        level, levels, label, binned = axis_levels(t, key, titles)
+        column = {v: j for j, v in enumerate(levels)}
+        row_of = {p: i for i, p in enumerate(policies)}
+        n = np.zeros((len(policies), len(levels)))
+        counts = {o: np.zeros_like(n) for o, _ in OUTCOMES}
         for r in t.rows:
-            i, j = yi[level_b(value_of(t, r, b))], xi[level_a(value_of(t, r, a))]
+            i, j = row_of[value_of(t, r, "policy")], column[level(r)]
             n[i, j] += 1
-            ok[i, j] += r["outcome"] == "completed"
-        rate = np.where(n > 0, ok / np.maximum(n, 1), np.nan)
-        fig, ax = plt.subplots(figsize=(min(12, 2 + 0.7 * len(xs)), min(10, 1.5 + 0.5 * len(ys))))
-        im = ax.imshow(rate, origin="lower", aspect="auto", vmin=0, vmax=1, cmap="viridis")
-        ax.set_xticks(range(len(xs)), [str(x) for x in xs], rotation=45 if len(xs) > 6 else 0)
-        ax.set_yticks(range(len(ys)), [str(y) for y in ys])
-        ax.set_xlabel(a)
-        ax.set_ylabel(b)
-        if len(xs) * len(ys) <= 150:
-            for i in range(len(ys)):
-                for j in range(len(xs)):
-                    if n[i, j] > 0:
-                        ax.text(j, i, "%.0f%%\nn=%d" % (100 * rate[i, j], n[i, j]), ha="center",
-                                va="center", fontsize=7,
+            counts["success"][i, j] += r["outcome"] == "completed"
+            counts["stop"][i, j] += r["outcome"] in STOP_OUTCOMES
+            counts["drop"][i, j] += r["outcome"] == "dropped"
+        side_by_side = len(levels) <= 6
+        cell_w = 0.62 if side_by_side else 0.5
+        width = len(levels) * cell_w + 1.4
+        height = 0.36 * len(policies) + 1.5
+        names = [str(v) for v in levels]
+        # Long labels (object names) are turned so that neighbours cannot overlap.
+        turn = max(len(x) for x in names) * 0.075 > cell_w
+        if turn:
+            height += 0.06 * max(len(x) for x in names)
+        fig, panels = plt.subplots(
+            1 if side_by_side else len(OUTCOMES), len(OUTCOMES) if side_by_side else 1,
+            figsize=(3 * width + 1.0, height) if side_by_side else (width + 1.2, 3 * height),
+            squeeze=False, constrained_layout=True)
+        panels = panels.flatten()
+        uniform_n = len({int(x) for x in n.flatten() if x > 0}) == 1
+        for ax, (outcome, name) in zip(panels, OUTCOMES):
+            rate = np.where(n > 0, counts[outcome] / np.maximum(n, 1), np.nan)
+            im = ax.imshow(rate, aspect="auto", vmin=0, vmax=1, cmap="viridis")
+            ax.set_title(name, fontsize=10)
+            ax.set_xticks(range(len(levels)), names, fontsize=8, rotation=35 if turn else 0,
+                          ha="right" if turn else "center",
+                          rotation_mode="anchor" if turn else "default")
+            ax.set_yticks(range(len(policies)), policies if ax is panels[0] or not side_by_side
+                          else [""] * len(policies), fontsize=8)
+            if not side_by_side:
+                ax.set_xlabel(label, fontsize=8)
+            if len(levels) * len(policies) <= 150:
+                for i in range(len(policies)):
+                    for j in range(len(levels)):
+                        if n[i, j] == 0:
+                            continue
+                        text = "%.0f%%" % (100 * rate[i, j])
+                        if not uniform_n:
+                            text += "\nn=%d" % n[i, j]
+                        ax.text(j, i, text, ha="center", va="center", fontsize=7,
                                 color="white" if rate[i, j] < 0.6 else "black")
-        fig.colorbar(im, ax=ax, label="success rate")
-        name = "heatmap_%s__%s.png" % (a.replace(".", "_"), b.replace(".", "_"))
-        out.save(fig, name, "Success over %s and %s" % (a, b),
-                 "Success rate per cell, pooled over the other axes and seeds; a random axis is "
-                 "shown in %d equal-width bins (labels: bin centres)." % BINS)
+        fig.colorbar(im, ax=list(panels), label="rate", shrink=0.9)
+        if side_by_side:
+            fig.supxlabel(label, fontsize=9)
+        per_cell = ("%d trials per cell" % int(n.max())) if uniform_n else "n per cell"
+        zipped = (" Zipped with it (one value per level, not drawn apart): %s." %
+                  ", ".join(companions)) if companions else ""
+        out.save(fig, "heatmap_policy__%s.png" % key.replace(".", "_"),
+                 "Outcomes per policy over %s" % label,
+                 "Success, stop and drop rate per policy and level of %s, pooled over every other "
+                 "axis and the seeds (%s%s).%s" % (
+                     key, per_cell, "; drawn at random: %d equal-width bins, labelled by their "
+                     "centres" % BINS if binned else "", zipped))
 
 
 def main(argv):
@@ -366,13 +456,16 @@ def main(argv):
     os.makedirs(args.out, exist_ok=True)
     t = load_csv(args.input) if args.input.endswith(".csv") else load_database(args.input)
     out = Output(args.out)
+    titles = {}  # axis titles of the outcome figure, by key
     if args.outcome_axes:
         plot_outcome_axes(args.outcome_axes, out)
+        with open(args.outcome_axes) as f:
+            titles = {a["key"]: a["title"] for a in json.load(f).get("axes", [])}
     if t.rows:
+        plot_policy_heatmaps(t, out, titles)
         plot_success_vs_friction(t, out)
         plot_slip(t, out)
         plot_stop_quality(t, out)
-        plot_heatmaps(t, out)
     if args.manifest:
         temp = args.manifest + ".tmp"
         with open(temp, "w") as f:

@@ -5,12 +5,14 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include <unistd.h>
 
 #include "fingerbench/bench/fake_trial.hpp"
 #include "fingerbench/bench/progress.hpp"
 #include "fingerbench/bench/report.hpp"
+#include "fingerbench/bench/report_document.hpp"
 #include "fingerbench/bench/sqlite.hpp"
 #include "fingerbench/bench/sweep_runner.hpp"
 
@@ -83,8 +85,57 @@ TEST_F(Report, WritesMarkdownAndHtmlWithTheTables) {
   EXPECT_NE(md.str().find("| paper | tin | 0.3 | 6 |"), std::string::npos) << md.str();
   EXPECT_NE(md.str().find("| errors |"), std::string::npos);
   EXPECT_NE(md.str().find("48 of 48 trials"), std::string::npos);
-  EXPECT_NE(html.str().find("<td>open-loop</td>"), std::string::npos);
+  EXPECT_NE(html.str().find("<td class=\"text\">open-loop</td>"), std::string::npos);
   EXPECT_EQ(html.str().find("<img"), std::string::npos);  // no plots asked for
+}
+
+TEST_F(Report, HtmlShowsMarkdownMarksAsMarkupAndWrapsEveryTableInAScrollBox) {
+  const auto html = fb::report_html(fb::compute_report(dir_ / "r.sqlite"), {});
+  EXPECT_EQ(html.find('`'), std::string::npos);
+  EXPECT_EQ(html.find("**"), std::string::npos);
+  EXPECT_NE(html.find("(outcome <code>completed</code>)"), std::string::npos);
+  std::size_t tables = 0;
+  for (auto at = html.find("<table>"); at != std::string::npos; at = html.find("<table>", at + 1)) {
+    ++tables;
+    EXPECT_EQ(html.rfind("<div class=\"table-scroll", at), html.rfind("<div", at)) << at;
+  }
+  EXPECT_GE(tables, 3u);
+  EXPECT_NE(html.find("td{white-space:nowrap}"), std::string::npos);
+}
+
+TEST_F(Report, FiguresComeBeforeTheTablesInBothRenderings) {
+  const std::vector<fb::Plot> plots{{"plots/heatmap_policy__object.png", "per object", "cap"},
+                                    {"plots/slip_by_policy.png", "slip", "slip cap"}};
+  const auto d = fb::compute_report(dir_ / "r.sqlite");
+  const auto md = fb::report_markdown(d, plots);
+  const auto html = fb::report_html(d, plots);
+  EXPECT_LT(md.find("](plots/slip_by_policy.png)"), md.find("| policy |")) << md;
+  EXPECT_LT(md.find("## Outcomes per policy and swept axis"), md.find("## More plots"));
+  EXPECT_LT(html.find("src=\"plots/slip_by_policy.png\""), html.find("<table>"));
+  EXPECT_NE(html.find("<li><a href=\"#more-plots\">More plots</a></li>"), std::string::npos);
+  EXPECT_NE(html.find("<h2 id=\"more-plots\">"), std::string::npos);
+}
+
+TEST(ReportDocument, InlineMarkdownBecomesEscapedHtml) {
+  EXPECT_EQ(fb::markdown_inline_html("a `x<y` and **bold** & more"),
+            "a <code>x&lt;y</code> and <b>bold</b> &amp; more");
+  EXPECT_EQ(fb::markdown_inline_html("one ` alone, 2 * 3"), "one ` alone, 2 * 3");
+  EXPECT_EQ(fb::markdown_inline_html("`**not bold**`"), "<code>**not bold**</code>");
+}
+
+TEST(ReportDocument, LongTablesScrollInABoxOfTheirOwn) {
+  fb::ReportDocument doc;
+  doc.title = "t";
+  doc.table({"policy", "n"}, std::vector<std::vector<std::string>>(fb::kLongTableRows, {"p", "1"}));
+  doc.table({"policy", "n"},
+            std::vector<std::vector<std::string>>(fb::kLongTableRows + 1, {"p", "1"}));
+  const auto html = fb::render_html(doc);
+  const auto first = html.find("<div class=\"table-scroll\">");
+  const auto second = html.find("<div class=\"table-scroll long\">");
+  ASSERT_NE(first, std::string::npos);
+  ASSERT_NE(second, std::string::npos);
+  EXPECT_LT(first, second);
+  EXPECT_NE(html.find("<td class=\"text\">p</td><td>1</td>"), std::string::npos);
 }
 
 TEST_F(Report, MissingPlotScriptIsAWarningNotAFailure) {

@@ -9,6 +9,7 @@
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -164,7 +165,7 @@ TEST_F(ReportAxes, RatesPerPolicyAgainstErrorAndLength) {
   }
 }
 
-TEST_F(ReportAxes, TheTableIsFirstInTheReportAndInItsJson) {
+TEST_F(ReportAxes, TheFiguresComeFirstThenTheirTablesAndTheJson) {
   const auto db = sweep(kErrorAndLength);
   fb::ReportOptions options;
   options.figures.enabled = false;  // chosen_outcome has no series to draw
@@ -173,22 +174,31 @@ TEST_F(ReportAxes, TheTableIsFirstInTheReportAndInItsJson) {
   const auto md = text(dir_ / "out" / "report.md");
   const auto section = md.find("## Outcomes against planner error and path length");
   ASSERT_NE(section, std::string::npos) << md;
-  EXPECT_LT(section, md.find("## By policy"));
   const std::string link = "](plots/outcome_rates_by_axis.png)";
   const auto image = md.find(link);
   ASSERT_NE(image, std::string::npos) << md;
-  EXPECT_LT(image, md.find("## By policy"));
+  EXPECT_LT(section, image);
   EXPECT_EQ(md.find("outcome_rates_by_axis.png", image + link.size()), std::string::npos);  // once
   EXPECT_TRUE(fs::exists(dir_ / "out" / "plots" / "outcome_rates_by_axis.png"));
-  EXPECT_NE(md.find("| open-loop | 0 | 6 | 50.0 [18.8, 81.2] | 0.0 [0.0, 39.0] | 50.0 [18.8, "
-                    "81.2] | 0 |"),
+  // Every figure before the first table.
+  const auto last_image = md.rfind("](plots/");
+  const auto first_table = md.find("\n| policy |");
+  ASSERT_NE(first_table, std::string::npos) << md;
+  EXPECT_LT(last_image, first_table) << md;
+  const auto tables = md.find("## Rates against planner error and path length");
+  ASSERT_NE(tables, std::string::npos) << md;
+  EXPECT_LT(last_image, tables);
+  EXPECT_LT(tables, md.find("## By policy"));
+  EXPECT_NE(md.find("| open-loop | 0 | 6 | 50.0 [18.8–81.2] | 0.0 [0.0–39.0] | 50.0 [18.8–81.2] | "
+                    "0 |",
+                    tables),
             std::string::npos)
       << md;
   const auto baseline = md.find("### At planner.bias_counts = 0, path length 2 mm");
   ASSERT_NE(baseline, std::string::npos) << md;
-  EXPECT_NE(md.find("| paper | 3 | 100.0 [43.9, 100.0] | 0.0 [0.0, 56.1] | 0.0 [0.0, 56.1] | 0 |",
-                    baseline),
-            std::string::npos)
+  EXPECT_NE(
+      md.find("| paper | 3 | 100.0 [43.9–100.0] | 0.0 [0.0–56.1] | 0.0 [0.0–56.1] | 0 |", baseline),
+      std::string::npos)
       << md;
 
   const auto j = nlohmann::json::parse(text(dir_ / "out" / "outcome_axes.json"));
@@ -196,6 +206,39 @@ TEST_F(ReportAxes, TheTableIsFirstInTheReportAndInItsJson) {
   EXPECT_EQ(j["axes"][1]["key"], "path.translate_m");
   EXPECT_EQ(j["axes"][0]["rates"][3]["errors"], 3);
   EXPECT_EQ(j["baseline"][0]["success"]["count"], 3);
+}
+
+TEST_F(ReportAxes, HeatmapsArePolicyByEachSweptAxisWithoutItsZippedCompanions) {
+  // path.steps is zipped with the path: one value per length, so no axis of its own.
+  const auto db = sweep(
+      "  - grid:\n      policy: [open-loop, paper]\n      planner.bias_counts: [0, -20]\n"
+      "  - zip:\n      path.translate_m: [[0, -0.002, 0], [0, -0.01, 0]]\n"
+      "      path.steps: [60, 300]\n");
+  fb::ReportOptions options;
+  options.figures.enabled = false;
+  fb::write_report(db, dir_ / "out", options);
+  ASSERT_TRUE(options.plot_warning.empty()) << options.plot_warning;
+  const auto plots = nlohmann::json::parse(text(dir_ / "out" / "plots" / "plots.json"));
+  std::vector<std::string> heatmaps;
+  std::string path_caption;
+  for (const auto& p : plots) {
+    const std::string file = p["file"];
+    if (file.starts_with("heatmap_")) heatmaps.push_back(file);
+    if (file == "heatmap_policy__path_translate_m.png") path_caption = p["caption"];
+  }
+  EXPECT_EQ(heatmaps, (std::vector<std::string>{"heatmap_policy__planner_bias_counts.png",
+                                                "heatmap_policy__path_translate_m.png"}));
+  EXPECT_NE(path_caption.find("Zipped with it"), std::string::npos) << path_caption;
+  EXPECT_NE(path_caption.find("path.steps"), std::string::npos) << path_caption;
+  // paper's 10 mm cell lost its 3 error trials: the counts differ, so each cell shows its n.
+  EXPECT_NE(path_caption.find("n per cell"), std::string::npos) << path_caption;
+  for (const auto& h : heatmaps) EXPECT_TRUE(fs::exists(dir_ / "out" / "plots" / h)) << h;
+  // In the report, under their own section, before the tables.
+  const auto md = text(dir_ / "out" / "report.md");
+  const auto section = md.find("## Outcomes per policy and swept axis");
+  ASSERT_NE(section, std::string::npos) << md;
+  EXPECT_LT(section, md.find("](plots/heatmap_policy__path_translate_m.png)"));
+  EXPECT_LT(md.find("](plots/heatmap_policy__path_translate_m.png)"), md.find("## By policy"));
 }
 
 TEST_F(ReportAxes, WithoutErrorOrLengthAxesTheFigureIsSkippedWithTheReason) {

@@ -267,7 +267,8 @@ TEST_F(StopQuality, ReportCountsJustifiedAndUnjustifiedStopsPerPolicyAndObject) 
   EXPECT_NE(md.find("| rebaseline | " + std::to_string(d.stops_by_policy[1].stops) + " | 0 | – |"),
             std::string::npos)
       << md;
-  EXPECT_NE(fb::report_html(d, {}).find("<h2>Stop quality</h2>"), std::string::npos);
+  EXPECT_NE(fb::report_html(d, {}).find("<h2 id=\"stop-quality\">Stop quality</h2>"),
+            std::string::npos);
 }
 
 TEST_F(StopQuality, Version1DatabaseIsUpgradedAndResumesMergesAndReruns) {

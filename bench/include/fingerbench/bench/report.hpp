@@ -1,10 +1,11 @@
 #pragma once
 // `fingerbench report DB --out DIR`: report.md and report.html from a results database — first
-// the success, stop and drop rates against the swept planner error and path length, with their
-// figure (report_axes.hpp; the table also as outcome_axes.json), then success,
-// stop and drop rates with 95 % Wilson intervals per policy and per policy x object x friction,
-// median slip, goal error and peak pressure, mean readjustments, stop quality (justified and
-// unjustified stops per policy and per policy x object), provenance — the PNG plots of
+// the figures: the success, stop and drop rates against the swept planner error and path length
+// (report_axes.hpp; its table also as outcome_axes.json), the same rates per policy over each
+// swept axis (heatmaps) and the other plots; then the tables: the rates of the first figure,
+// success, stop and drop rates with 95 % Wilson intervals per policy and per policy x object x
+// friction, median slip, goal error and peak pressure, mean readjustments, stop quality (justified
+// and unjustified stops per policy and per policy x object), provenance — the PNG plots of
 // results/report/plots.py (run with /usr/bin/python3 + matplotlib; it reads only the database)
 // and the Figure-6 plots of a few chosen trials (report_figures.hpp).
 #include <cstddef>
@@ -13,6 +14,7 @@
 #include <vector>
 
 #include "fingerbench/bench/report_axes.hpp"
+#include "fingerbench/bench/report_document.hpp"
 #include "fingerbench/bench/report_figures.hpp"
 #include "fingerbench/bench/results_store.hpp"
 #include "fingerbench/bench/stats.hpp"
@@ -84,6 +86,11 @@ struct Plot {
 };
 
 ReportData compute_report(const std::filesystem::path& db);
+// The report's content in reading order: the summary and definitions, every figure (the rates
+// against planner error and path length, the policy x axis heatmaps, the other plots), then the
+// tables, the chosen trials' Figure-6 plots and the provenance.
+ReportDocument report_document(const ReportData& data, const std::vector<Plot>& plots,
+                               const std::vector<Figure>& figures = {});
 std::string report_markdown(const ReportData& data, const std::vector<Plot>& plots,
                             const std::vector<Figure>& figures = {});
 std::string report_html(const ReportData& data, const std::vector<Plot>& plots,
