@@ -14,6 +14,8 @@ PACKAGES=(
   libgtest-dev libbenchmark-dev
   # plots of results
   python3-matplotlib
+  # the report's browser test (tests/browser: report.html rendered headless)
+  chromium
   # libFuzzer
   clang
   # the kernel-CAN test: a guest kernel booted under QEMU with a busybox initramfs

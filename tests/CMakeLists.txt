@@ -22,3 +22,6 @@ endforeach()
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/qemu/CMakeLists.txt)
   add_subdirectory(qemu)
 endif()
+
+# The sweep report rendered in headless Chromium; label browser.
+add_subdirectory(browser)

@@ -157,8 +157,9 @@ std::function<std::string(const std::string&)> friction_binning(
   };
 }
 
-// A header's interval note, with no-break spaces: a narrow column breaks before it, not inside.
-std::string with_ci(const char* rate) { return std::string(rate) + " [95\u00a0%\u00a0CI]"; }
+// "success % [95 % CI]" with no-break spaces: a narrow column breaks before the interval note,
+// not inside it.
+std::string with_ci(const char* rate) { return std::string(rate) + "\u00a0% [95\u00a0%\u00a0CI]"; }
 
 std::string fixed(double v, int digits) {
   if (!std::isfinite(v)) return "–";
@@ -194,7 +195,7 @@ std::string axis_caption(const OutcomeAxes& a) {
 std::vector<std::string> axis_header(const std::string& level) {
   std::vector<std::string> h{"policy"};
   if (!level.empty()) h.push_back(level);
-  for (auto c : {std::string("n"), with_ci("success %"), with_ci("stop %"), with_ci("drop %"),
+  for (auto c : {std::string("n"), with_ci("success"), with_ci("stop"), with_ci("drop"),
                  std::string("errors")})
     h.push_back(std::move(c));
   return h;
@@ -250,7 +251,7 @@ std::vector<std::string> group_header(bool detailed) {
     h.emplace_back("friction");
   }
   h.emplace_back("n");
-  for (const char* c : {"success %", "stop %", "drop %"}) h.push_back(with_ci(c));
+  for (const char* c : {"success", "stop", "drop"}) h.push_back(with_ci(c));
   for (const char* c :
        {"timeouts", "faults", "errors", "median slip (mm)", "median goal error (mm)",
         "median peak pressure (kPa)", "readjustments / trial"})
@@ -290,7 +291,7 @@ std::vector<std::string> stop_header(bool detailed) {
   if (detailed) h.emplace_back("object");
   h.emplace_back("stops");
   h.emplace_back("evaluated");
-  h.push_back(with_ci("justified %"));
+  h.push_back(with_ci("justified"));
   for (const char* c : {"justified", "unjustified", "counterfactual drops",
                         "median counterfactual slip (mm)", "not evaluated", "not asked"})
     h.emplace_back(c);

@@ -21,7 +21,7 @@ ReportBlock block(Kind kind, std::string text) {
 // Wide tables scroll sideways within the page; the cells stay on one line (an interval never
 // wraps), headers wrap between words. Images shrink with the page, never beyond it.
 constexpr const char* kStyle =
-    "body{font-family:sans-serif;max-width:1200px;margin:2em auto;padding:0 1em;color:#222;"
+    "body{font-family:sans-serif;max-width:1320px;margin:2em auto;padding:0 1em;color:#222;"
     "line-height:1.35}\n"
     "p,li,figcaption{overflow-wrap:break-word}\ncode{overflow-wrap:anywhere}\n"
     "nav ul{columns:2;padding-left:1.2em}\n"

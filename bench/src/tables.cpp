@@ -50,6 +50,46 @@ std::string html_escape(const std::string& s) {
   return out;
 }
 
+namespace {
+
+// A header of more than three words in three unbreakable groups (no-break spaces inside a
+// group), as even as their lengths allow: however narrow its column, it wraps over three lines
+// at most.
+std::string in_three_lines(const std::string& text) {
+  std::vector<std::string> words;
+  for (std::size_t start = 0; start < text.size();) {
+    const std::size_t end = std::min(text.find(' ', start), text.size());
+    if (end > start) words.push_back(text.substr(start, end - start));
+    start = end + 1;
+  }
+  const std::size_t n = words.size();
+  if (n <= 3) return text;
+  auto length = [&](std::size_t from, std::size_t to) {  // words [from, to) joined
+    std::size_t l = to - from - 1;
+    for (std::size_t i = from; i < to; ++i) l += words[i].size();
+    return l;
+  };
+  std::size_t best_i = 1, best_j = 2, best = text.size();
+  for (std::size_t i = 1; i + 1 < n; ++i) {
+    for (std::size_t j = i + 1; j < n; ++j) {
+      const std::size_t longest = std::max({length(0, i), length(i, j), length(j, n)});
+      if (longest < best) {
+        best = longest;
+        best_i = i;
+        best_j = j;
+      }
+    }
+  }
+  std::string out;
+  for (std::size_t k = 0; k < n; ++k) {
+    if (k > 0) out += k == best_i || k == best_j ? " " : "\u00a0";
+    out += words[k];
+  }
+  return out;
+}
+
+}  // namespace
+
 std::string html_table(const std::vector<std::string>& header,
                        const std::vector<std::vector<std::string>>& rows,
                        const std::vector<std::string>& text_columns) {
@@ -62,7 +102,7 @@ std::string html_table(const std::vector<std::string>& header,
   };
   std::string out = "<table>\n<thead><tr>";
   for (std::size_t i = 0; i < header.size(); ++i)
-    out += open("th", i) + html_escape(header[i]) + "</th>";
+    out += open("th", i) + html_escape(in_three_lines(header[i])) + "</th>";
   out += "</tr></thead>\n<tbody>\n";
   for (const auto& r : rows) {
     out += "<tr>";

@@ -1,0 +1,12 @@
+# The sweep report as a browser shows it (label browser): report.html of a small sweep of fake
+# trials rendered in headless Chromium at 1400 and 800 px; every image loads, nothing but a
+# table's scroll box is wider than the window, no cell wraps over three lines, the figures come
+# before the tables. Skips (exit 77) with the reason when chromium is not installed.
+if(TARGET fingerbench)
+  add_test(NAME report_in_chromium
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/report_in_chromium.py
+                   --fingerbench $<TARGET_FILE:fingerbench>
+                   --work ${PROJECT_BINARY_DIR}/test-browser-tmp)
+  set_tests_properties(report_in_chromium PROPERTIES LABELS browser SKIP_RETURN_CODE 77
+                       TIMEOUT 300)
+endif()
