@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <limits>
 #include <string>
 
 #include "fingerbench/bench/hashing.hpp"
@@ -84,6 +85,7 @@ sim::TrialResult fake_trial(const sim::TrialRequest& request, const FakeTrialOpt
       s.max_pressure_kpa = {unit(state) * 40.0, unit(state) * 40.0, unit(state) * 40.0};
       s.object_pose = {0.0, 0.0, 0.1 + 0.001 * k, 1.0, 0.0, 0.0, 0.0};
       s.phase = k < 10 ? "close" : "task";
+      for (auto& tip : s.fingertip_m) tip.fill(std::numeric_limits<double>::quiet_NaN());
       r.series.push_back(s);
     }
     core::Event e;

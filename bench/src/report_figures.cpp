@@ -208,6 +208,7 @@ std::optional<sim::TrialResult> stored_trial(const Database& db, std::int64_t tr
         x.object_pose[i] = s.real(9 + static_cast<int>(i));
       // Not stored: NaN, which series.csv writes as empty cells.
       x.inner_mass_in_object_m.fill(std::numeric_limits<double>::quiet_NaN());
+      for (auto& tip : x.fingertip_m) tip.fill(std::numeric_limits<double>::quiet_NaN());
       r.series.push_back(std::move(x));
     }
   }

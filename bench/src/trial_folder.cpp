@@ -14,7 +14,9 @@ std::string series_csv(const sim::TrialResult& r) {
   out << std::setprecision(10);
   out << "time_s,phase,F1,F2,F3,SPREAD,p1_kpa,p2_kpa,p3_kpa,x_m,y_m,z_m,qw,qx,qy,qz,"
          "target1,target2,target3,prox1_n,prox2_n,prox3_n,dist1_n,dist2_n,dist3_n,tau1_nm,tau2_nm,"
-         "tau3_nm,cone1,cone2,cone3,inner_x_m,inner_y_m,inner_z_m,events\n";
+         "tau3_nm,cone1,cone2,cone3,inner_x_m,inner_y_m,inner_z_m,tip1_x_m,tip1_y_m,tip1_z_m,tip2_"
+         "x_m,"
+         "tip2_y_m,tip2_z_m,tip3_x_m,tip3_y_m,tip3_z_m,events\n";
   std::size_t e = 0;
   for (std::size_t i = 0; i < r.series.size(); ++i) {
     const sim::SeriesSample& s = r.series[i];
@@ -32,6 +34,13 @@ std::string series_csv(const sim::TrialResult& r) {
     for (double v : s.inner_mass_in_object_m) {
       out << ',';
       if (std::isfinite(v)) out << v;
+    }
+    // Each fingertip's position; empty cells where not recorded.
+    for (const auto& tip : s.fingertip_m) {
+      for (double v : tip) {
+        out << ',';
+        if (std::isfinite(v)) out << v;
+      }
     }
     out << ',';
     bool first = true;

@@ -75,6 +75,8 @@ void TrialRecorder::sample() {
     s.distal_force_n[f] = c.distal_object_n[f];
     s.cone_use[f] = c.cone_use[f];
     s.torque_limit_nm[f] = hand_.torque_limit(static_cast<int>(f) + 1);
+    const Eigen::Vector3d tip = scene_.fingertip_pose(static_cast<int>(f) + 1).translation();
+    s.fingertip_m[f] = {tip.x(), tip.y(), tip.z()};
   }
   if (scene_.object().inner_mass_count() == 0) {
     s.inner_mass_in_object_m.fill(std::numeric_limits<double>::quiet_NaN());

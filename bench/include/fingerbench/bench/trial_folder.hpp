@@ -12,7 +12,8 @@ namespace fingerbench::bench {
 // Header "time_s,phase,F1,F2,F3,SPREAD,p1_kpa,...,events"; `events` holds the events in
 // [t_i, t_{i+1}) as "action:reason:finger" separated by ';' (advance, accept and skip left out).
 // cone1..cone3: how much of its friction cone each finger uses on the object (1 = sliding;
-// sim::HandContactForces::cone_use).
+// sim::HandContactForces::cone_use). tipF_x_m..tipF_z_m: fingertip F's position in the world frame
+// (empty cells when the series has none, as read back from a database).
 std::string series_csv(const sim::TrialResult& result);
 
 // Writes DIR/series.csv and DIR/summary.json (each atomically), creating DIR.

@@ -55,6 +55,9 @@ struct SeriesSample {
   // The first inner mass's centre in the object frame (m): where the paper's lead ball is.
   // NaN for objects without one.
   std::array<double, 3> inner_mass_in_object_m{};
+  // Each fingertip's position (Scene::fingertip_pose), world frame (m): what the object's slip is
+  // measured against. A sweep's database keeps none: series read back from it hold NaN.
+  std::array<std::array<double, 3>, core::kFingerCount> fingertip_m{};
   std::string phase;  // "close", "lift", "task", "hold"
 };
 
