@@ -364,11 +364,13 @@ constexpr const char* kDefinitions =
     "of any finger during the trial.";
 
 constexpr const char* kFigureIntro =
-    "The layout of the paper's Figure 6 for a few trials: motor counts against time above, each "
-    "finger's maximum pressure below with its readjustment (dashed) and safety (dotted) "
-    "thresholds, readjustments (triangles) and the stop (red cross). Chosen in plan order: the "
-    "first stop of each policy, then the first completed trial, then the first drop (or the "
-    "trials given with --figure-trial).";
+    "The layout of the paper's Figure 6 for a few trials: motor counts against time at the top, "
+    "each finger's maximum pressure in the middle with its readjustment (dashed) and safety "
+    "(dotted) thresholds, readjustments (triangles) and the stop (red cross), and below the "
+    "object's displacement relative to the fingertips' centroid from the task's start (drawn for "
+    "re-run trials: a series stored by the sweep keeps no fingertip positions). Chosen in plan "
+    "order: the first stop of each policy, then the first completed trial, then the first drop "
+    "(or the trials given with `--figure-trial`).";
 
 std::vector<Plot> read_manifest(const std::filesystem::path& file) {
   std::vector<Plot> plots;

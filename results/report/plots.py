@@ -206,7 +206,8 @@ def plot_outcome_axes(path, out):
                 ax.set_xlabel(axis["title"])
             if row == 0:
                 ax.set_title("against " + axis["role"])
-    grid[0][0].legend(title="policy", fontsize=8)
+    # Beside the panels, never over the data.
+    grid[0][-1].legend(title="policy", fontsize=8, loc="upper left", bbox_to_anchor=(1.02, 1.0))
     fig.tight_layout()
     notes = "".join(" Not shown: %s." % n for n in rates.get("notes", []))
     out.save(fig, "outcome_rates_by_axis.png",
