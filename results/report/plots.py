@@ -396,9 +396,10 @@ def plot_policy_heatmaps(t, out, titles):
             counts["stop"][i, j] += r["outcome"] in STOP_OUTCOMES
             counts["drop"][i, j] += r["outcome"] == "dropped"
         side_by_side = len(levels) <= 6
-        cell_w = 0.62 if side_by_side else 0.5
-        width = len(levels) * cell_w + 1.4
-        height = 0.36 * len(policies) + 1.5
+        # Compact, so that the text stays legible when a narrow page scales the image down.
+        cell_w = 0.5
+        width = len(levels) * cell_w + 0.9
+        height = 0.34 * len(policies) + 1.4
         names = [str(v) for v in levels]
         # Long labels (object names) are turned so that neighbours cannot overlap.
         turn = max(len(x) for x in names) * 0.075 > cell_w
@@ -406,7 +407,7 @@ def plot_policy_heatmaps(t, out, titles):
             height += 0.06 * max(len(x) for x in names)
         fig, panels = plt.subplots(
             1 if side_by_side else len(OUTCOMES), len(OUTCOMES) if side_by_side else 1,
-            figsize=(3 * width + 1.0, height) if side_by_side else (width + 1.2, 3 * height),
+            figsize=(3 * width + 0.8, height) if side_by_side else (width + 1.2, 3 * height),
             squeeze=False, constrained_layout=True)
         panels = panels.flatten()
         uniform_n = len({int(x) for x in n.flatten() if x > 0}) == 1
@@ -429,7 +430,7 @@ def plot_policy_heatmaps(t, out, titles):
                         text = "%.0f%%" % (100 * rate[i, j])
                         if not uniform_n:
                             text += "\nn=%d" % n[i, j]
-                        ax.text(j, i, text, ha="center", va="center", fontsize=7,
+                        ax.text(j, i, text, ha="center", va="center", fontsize=8,
                                 color="white" if rate[i, j] < 0.6 else "black")
         fig.colorbar(im, ax=list(panels), label="rate", shrink=0.9)
         if side_by_side:
