@@ -14,8 +14,8 @@ PACKAGES=(
   libgtest-dev libbenchmark-dev
   # plots of results
   python3-matplotlib
-  # the 3-D replay page (three.js, inlined by `fingerbench view`) and its browser test (headless
-  # Chromium, screenshots read with PIL)
+  # the browser tests (tests/browser: the replay page and the sweep report rendered in headless
+  # Chromium, screenshots read with PIL) and three.js, inlined by `fingerbench view`
   libjs-three chromium python3-pil
   # libFuzzer
   clang

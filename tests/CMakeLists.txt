@@ -34,5 +34,5 @@ add_subdirectory(install)
 
 # Tests of cmake/*.cmake scripts (the build-time git revision); label cmake.
 add_subdirectory(cmake)
-# The replay page rendered by a real browser; label browser.
+# The replay page and the sweep report rendered in headless Chromium; label browser.
 add_subdirectory(browser)
