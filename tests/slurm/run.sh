@@ -190,7 +190,7 @@ for k in 1 2 3 4; do
   grep -q "shard $k/4" "results/$name-logs/fingerbench-sweep-${array}_$k.out" ||
     fail "no log of shard $k in results/$name-logs"
 done
-grep -q "cannot open" "results/$name-logs/fingerbench-sweep-${array}_3.out" ||
+grep -q "shard-3-of-4.sqlite: is a folder" "results/$name-logs/fingerbench-sweep-${array}_3.out" ||
   fail "the failed task's log does not say why"
 [ "$(wait_job "$merge")" = CANCELLED ] || fail "merge after a failed task: $(job_state "$merge")"
 rmdir "results/$name-shards/shard-3-of-4.sqlite"
