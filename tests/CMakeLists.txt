@@ -6,6 +6,7 @@ foreach(module core io objects sim hw emu bench validate)
     add_executable(test_${module} ${sources})
     target_link_libraries(test_${module} PRIVATE fb_${module} GTest::gtest GTest::gtest_main
                           fingerbench_options)
+    target_include_directories(test_${module} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
     target_compile_definitions(test_${module} PRIVATE
       FINGERBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
       FINGERBENCH_BINARY_DIR="${PROJECT_BINARY_DIR}")

@@ -1,7 +1,7 @@
 #!/bin/sh
 # The kernel-CAN checks, run on a kernel with vcan (inside the qemu guest, or directly):
 #   guest-test.sh TEST_HW FINGERBENCH IFACE DATA_DIR [READ_WINDOW_MS]
-# 1. test_hw's KernelCan tests: hw backend vs the simulator-driven emulator over IFACE, lock-step,
+# 1. test_emu's KernelCan tests: hw backend vs the simulator-driven emulator over IFACE, lock-step,
 #    ending as sim::run_trial does.
 # 2. Two processes in real time: `fingerbench hand-emu --can IFACE` and `fingerbench hw
 #    loop-timing --can IFACE` (percentiles and bus load; no fault may end it), then Ctrl-C
@@ -14,7 +14,7 @@
 # READ_WINDOW_MS read window (default 25): the simulator-driven emulator in a tcg guest answers
 # a cycle's requests in up to ~15 ms, beyond the 5 ms a real hand needs.
 # POSIX sh (busybox). Exit code 0 when every check passed.
-test_hw=$1 fb=$2 iface=$3
+test_emu=$1 fb=$2 iface=$3
 export FINGERBENCH_DATA_DIR=${4:-$FINGERBENCH_DATA_DIR}
 window=${5:-25}
 tmp=${TMPDIR:-/tmp}/kernel-can.$$
@@ -38,12 +38,14 @@ wait_gone() {
 
 t0=$(now)
 echo "== 1. KernelCan gtest over $iface"
-FINGERBENCH_KERNEL_CAN_IFACE=$iface timeout 300 "$test_hw" --gtest_filter='KernelCan.*' \
+FINGERBENCH_KERNEL_CAN_IFACE=$iface timeout 300 "$test_emu" --gtest_filter='KernelCan.*' \
   >"$tmp/gtest.log" 2>&1
 rc=$?
 cat "$tmp/gtest.log"
 [ $rc = 0 ] || fail "KernelCan gtest rc $rc"
 grep -q '\[  SKIPPED \]' "$tmp/gtest.log" && fail "KernelCan gtest skipped"
+# A filter that matches nothing also exits 0: the tests must have run.
+grep -q '\[       OK \] KernelCan\.' "$tmp/gtest.log" || fail "no KernelCan test ran in $test_emu"
 echo "== 1. took $(since "$t0") s"
 
 # Starts hand-emu with extra arguments in the background; waits (bounded) until it serves. Each

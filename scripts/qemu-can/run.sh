@@ -1,7 +1,7 @@
 #!/bin/bash
 # The kernel-CAN test: the puck emulator and the hw backend over a real kernel CAN stack (vcan0).
 #
-#   scripts/qemu-can/run.sh --test-hw BUILD/tests/test_hw --fingerbench BUILD/bench/fingerbench \
+#   scripts/qemu-can/run.sh --test-emu BUILD/tests/test_emu --fingerbench BUILD/bench/fingerbench \
 #                           [--cache BUILD/qemu-cache] [--timeout 600]
 #
 # Where this kernel can create vcan0 (`ip link add dev vcan0 type vcan`), guest-test.sh runs here
@@ -18,10 +18,10 @@ set -euo pipefail
 
 here=$(cd "$(dirname "$0")" && pwd)
 source_dir=$(cd "$here/../.." && pwd)
-test_hw="" fingerbench="" cache="" timeout_s=600
+test_emu="" fingerbench="" cache="" timeout_s=600
 while [ $# -gt 0 ]; do
   case "$1" in
-    --test-hw) test_hw=$2; shift 2 ;;
+    --test-emu) test_emu=$2; shift 2 ;;
     --fingerbench) fingerbench=$2; shift 2 ;;
     --cache) cache=$2; shift 2 ;;
     --timeout) timeout_s=$2; shift 2 ;;
@@ -29,11 +29,11 @@ while [ $# -gt 0 ]; do
     *) echo "run.sh: unknown argument '$1'" >&2; exit 2 ;;
   esac
 done
-[ -x "$test_hw" ] || { echo "run.sh: --test-hw must name the built test_hw binary" >&2; exit 2; }
+[ -x "$test_emu" ] || { echo "run.sh: --test-emu must name the built test_emu binary" >&2; exit 2; }
 [ -x "$fingerbench" ] || { echo "run.sh: --fingerbench must name the built fingerbench" >&2; exit 2; }
-test_hw=$(readlink -f "$test_hw")
+test_emu=$(readlink -f "$test_emu")
 fingerbench=$(readlink -f "$fingerbench")
-cache=${cache:-$(dirname "$(dirname "$test_hw")")/qemu-cache}
+cache=${cache:-$(dirname "$(dirname "$test_emu")")/qemu-cache}
 mkdir -p "$cache"
 
 skip() {
@@ -51,7 +51,7 @@ if ip link show vcan0 >/dev/null 2>&1 || ip link add dev vcan0 type vcan 2>/dev/
   ip link set vcan0 up 2>/dev/null || true
   echo "run.sh: this kernel has vcan: running on vcan0 directly"
   rc=0
-  FINGERBENCH_DATA_DIR=$source_dir sh "$here/guest-test.sh" "$test_hw" "$fingerbench" vcan0 \
+  FINGERBENCH_DATA_DIR=$source_dir sh "$here/guest-test.sh" "$test_emu" "$fingerbench" vcan0 \
     "$source_dir" || rc=$?
   echo "run.sh: direct vcan run: rc $rc, wall $(elapsed) s"
   exit "$rc"
@@ -138,7 +138,7 @@ root=$work/root
 mkdir -p "$root"/{bin,dev,proc,sys,tmp,modules,data}
 cp "$busybox" "$root/bin/busybox"
 cp "$kdir"/modules/*.ko "$root/modules/"
-cp "$test_hw" "$root/bin/test_hw"
+cp "$test_emu" "$root/bin/test_emu"
 cp "$fingerbench" "$root/bin/fingerbench"
 cp "$here/init" "$root/init"
 cp "$here/guest-test.sh" "$root/guest-test.sh"
@@ -146,7 +146,7 @@ chmod +x "$root/init"
 cp -r "$source_dir/scenarios" "$root/data/scenarios"
 cp -r "$source_dir/objects/data" "$root/data/objects"
 # Shared libraries at the paths ldd reports, and the loader.
-for bin in "$test_hw" "$fingerbench"; do
+for bin in "$test_emu" "$fingerbench"; do
   ldd "$bin" | awk '/=> \// { print $3 } /^\t\/[^ ]+ \(/ { print $1 }'
 done | sort -u | while read -r lib; do
   mkdir -p "$root$(dirname "$lib")"

@@ -13,51 +13,33 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "cli_process.hpp"
 #include "fingerbench/bench/provenance.hpp"
 #include "fingerbench/core/policy_registry.hpp"
 #include "fingerbench/objects/catalogue.hpp"
 #include "fingerbench/sim/scenario.hpp"
 #include "fingerbench/sim/scenario_keys.hpp"
+#include "test_dir.hpp"
 
 namespace {
 
 namespace fs = std::filesystem;
 
-const fs::path kBinary = fs::path(FINGERBENCH_BINARY_DIR) / "bench" / "fingerbench";
+const fs::path kBinary = fingerbench::testing::fingerbench_binary();
 const fs::path kCompletion =
     fs::path(FINGERBENCH_SOURCE_DIR) / "bench" / "cli" / "fingerbench-completion.bash";
 
-struct Output {
-  int exit_code = -1;
-  std::string out;
-  std::string err;
-};
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using Output = fingerbench::testing::CliResult;
+using fingerbench::testing::slurp;
 
 class Cli : public ::testing::Test {
  protected:
-  void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::path(FINGERBENCH_BINARY_DIR) / "test-cli-tmp" / info->name();
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
+  void SetUp() override { dir_ = fingerbench::testing::fresh_test_dir("test-cli-tmp"); }
   void TearDown() override { fs::remove_all(dir_); }
 
   // A shell command line (already quoted), run with stdout and stderr captured.
   Output shell(const std::string& command) const {
-    const fs::path out = dir_ / "stdout";
-    const fs::path err = dir_ / "stderr";
-    const std::string line = "cd '" + dir_.string() + "' && " + command + " >'" + out.string() +
-                             "' 2>'" + err.string() + "'";
-    const int status = std::system(line.c_str());
-    return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, slurp(out), slurp(err)};
+    return fingerbench::testing::run_shell("cd '" + dir_.string() + "' && " + command, dir_ / "io");
   }
   Output fingerbench(const std::string& args) const {
     return shell("'" + kBinary.string() + "' " + args);

@@ -13,39 +13,21 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "cli_process.hpp"
+
 namespace {
 
 namespace fs = std::filesystem;
 
-const fs::path kBinary = fs::path(FINGERBENCH_BINARY_DIR) / "bench" / "fingerbench";
+const fs::path kBinary = fingerbench::testing::fingerbench_binary();
 
-struct CliResult {
-  int exit_code = -1;
-  std::string out;
-  std::string err;
-};
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using fingerbench::testing::CliResult;
+using fingerbench::testing::slurp;
 
 CliResult run(const std::string& args) {
-  const std::string tag = ::testing::UnitTest::GetInstance()->current_test_info()->name();
-  const fs::path out = fs::temp_directory_path() / ("fb_loop_timing_" + tag + ".out");
-  const fs::path err = fs::temp_directory_path() / ("fb_loop_timing_" + tag + ".err");
-  const std::string command =
-      kBinary.string() + " " + args + " >" + out.string() + " 2>" + err.string();
-  const int status = std::system(command.c_str());
-  CliResult r;
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  r.out = slurp(out);
-  r.err = slurp(err);
-  fs::remove(out);
-  fs::remove(err);
-  return r;
+  const std::string test = ::testing::UnitTest::GetInstance()->current_test_info()->name();
+  return fingerbench::testing::run_fingerbench(
+      args, fingerbench::testing::test_scratch("loop_timing", test));
 }
 
 #define REQUIRE_BINARY() \

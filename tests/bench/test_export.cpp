@@ -17,6 +17,7 @@
 #include "fingerbench/bench/fake_trial.hpp"
 #include "fingerbench/bench/sqlite.hpp"
 #include "fingerbench/bench/sweep_runner.hpp"
+#include "test_dir.hpp"
 
 namespace fb = fingerbench::bench;
 namespace fs = std::filesystem;
@@ -82,10 +83,7 @@ std::size_t column(const std::vector<std::string>& header, const std::string& na
 class Export : public ::testing::Test {
  protected:
   void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::path(FINGERBENCH_BINARY_DIR) / "test-bench-tmp" / info->name();
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
+    dir_ = fingerbench::testing::fresh_test_dir("test-bench-tmp");
     std::ofstream(dir_ / "sweep.yaml") << kSweep;
     fb::SweepJob job;
     job.sweep_file = dir_ / "sweep.yaml";

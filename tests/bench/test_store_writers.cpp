@@ -25,6 +25,7 @@
 #include "fingerbench/bench/subprocess.hpp"
 #include "fingerbench/bench/sweep_runner.hpp"
 #include "fingerbench/bench/writer_lock.hpp"
+#include "test_dir.hpp"
 
 namespace fb = fingerbench::bench;
 namespace fs = std::filesystem;
@@ -88,10 +89,7 @@ std::string dump(const fs::path& db_path) {
 class StoreWriters : public ::testing::Test {
  protected:
   void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::path(FINGERBENCH_BINARY_DIR) / "test-bench-tmp" / info->name();
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
+    dir_ = fingerbench::testing::fresh_test_dir("test-bench-tmp");
     sweep_ = dir_ / "sweep.yaml";
     std::ofstream(sweep_) << kSweep;
   }

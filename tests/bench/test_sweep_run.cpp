@@ -18,6 +18,7 @@
 #include "fingerbench/bench/merge.hpp"
 #include "fingerbench/bench/sqlite.hpp"
 #include "fingerbench/bench/sweep_runner.hpp"
+#include "test_dir.hpp"
 
 namespace fb = fingerbench::bench;
 namespace fs = std::filesystem;
@@ -47,10 +48,7 @@ constexpr std::size_t kTrials = 2 * 3 * 2 * 3;
 class SweepRun : public ::testing::Test {
  protected:
   void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::path(FINGERBENCH_BINARY_DIR) / "test-bench-tmp" / info->name();
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
+    dir_ = fingerbench::testing::fresh_test_dir("test-bench-tmp");
     sweep_ = write("sweep.yaml", kSweep);
   }
   void TearDown() override {

@@ -15,25 +15,17 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "cli_process.hpp"
+
 namespace {
 
 namespace fs = std::filesystem;
 
-const fs::path kBinary = fs::path(FINGERBENCH_BINARY_DIR) / "bench" / "fingerbench";
+const fs::path kBinary = fingerbench::testing::fingerbench_binary();
 const fs::path kExamples = fs::path(FINGERBENCH_SOURCE_DIR) / "examples";
 
-struct CliResult {
-  int exit_code = -1;
-  std::string out;
-  std::string err;
-};
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using fingerbench::testing::CliResult;
+using fingerbench::testing::slurp;
 
 class CliHw : public ::testing::Test {
  protected:
@@ -47,15 +39,7 @@ class CliHw : public ::testing::Test {
   void TearDown() override { fs::remove_all(dir_); }
 
   CliResult run(const std::string& args) const {
-    const fs::path out = dir_ / "stdout", err = dir_ / "stderr";
-    const std::string cmd =
-        "'" + kBinary.string() + "' " + args + " >'" + out.string() + "' 2>'" + err.string() + "'";
-    const int status = std::system(cmd.c_str());
-    CliResult r;
-    r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    r.out = slurp(out);
-    r.err = slurp(err);
-    return r;
+    return fingerbench::testing::run_fingerbench(args, dir_ / "io");
   }
   std::string thresholds() const {
     return " --thresholds '" + (kExamples / "thresholds-cylinder.yaml").string() + "'";

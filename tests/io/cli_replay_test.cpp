@@ -13,41 +13,23 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "cli_process.hpp"
+
 namespace {
 
 namespace fs = std::filesystem;
 
-const fs::path kBinary = fs::path(FINGERBENCH_BINARY_DIR) / "bench" / "fingerbench";
+const fs::path kBinary = fingerbench::testing::fingerbench_binary();
 const fs::path kExamples = fs::path(FINGERBENCH_SOURCE_DIR) / "examples";
 
-struct CliResult {
-  int exit_code = -1;
-  std::string out;
-  std::string err;
-};
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using fingerbench::testing::CliResult;
+using fingerbench::testing::slurp;
 
 // Runs the binary with `args` (already shell-quoted where needed), capturing stdout and stderr.
 CliResult run(const std::string& args) {
-  const std::string tag = ::testing::UnitTest::GetInstance()->current_test_info()->name();
-  const fs::path out = fs::temp_directory_path() / ("fb_cli_" + tag + ".out");
-  const fs::path err = fs::temp_directory_path() / ("fb_cli_" + tag + ".err");
-  const std::string cmd =
-      "'" + kBinary.string() + "' " + args + " >'" + out.string() + "' 2>'" + err.string() + "'";
-  const int status = std::system(cmd.c_str());
-  CliResult r;
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  r.out = slurp(out);
-  r.err = slurp(err);
-  fs::remove(out);
-  fs::remove(err);
-  return r;
+  const std::string test = ::testing::UnitTest::GetInstance()->current_test_info()->name();
+  return fingerbench::testing::run_fingerbench(args,
+                                               fingerbench::testing::test_scratch("cli", test));
 }
 
 std::string example(const char* name) { return "'" + (kExamples / name).string() + "'"; }

@@ -2,10 +2,10 @@
 # where this kernel has vcan, else inside Debian's kernel booted under qemu (tcg). The script skips
 # (exit 77) with a loud reason only when neither is possible. Kernel and modules are cached in
 # BUILD/qemu-cache (downloaded once with apt-get download).
-if(TARGET test_hw AND TARGET fingerbench)
+if(TARGET test_emu AND TARGET fingerbench)
   add_test(NAME kernel_can_qemu
            COMMAND ${PROJECT_SOURCE_DIR}/scripts/qemu-can/run.sh
-                   --test-hw $<TARGET_FILE:test_hw>
+                   --test-emu $<TARGET_FILE:test_emu>
                    --fingerbench $<TARGET_FILE:fingerbench>
                    --cache ${PROJECT_BINARY_DIR}/qemu-cache
                    --timeout 600)
