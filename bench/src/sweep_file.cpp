@@ -263,7 +263,15 @@ void validate_sweep(const SweepSpec& spec, const RequestValidator& validate) {
     }
     return std::string();
   };
-  auto fail_at = [](const SourceLocation& where, const std::string& key, const std::string& what) {
+  auto fail_at = [](const SourceLocation& where, const std::string& key, std::string what) {
+    // The loader names the override it was given ("--set KEY=VALUE: key 'KEY': ..."); here the
+    // value came from the sweep file, whose line already names the key.
+    const std::string as_set = "--set " + key + "=";
+    if (what.rfind(as_set, 0) == 0) {
+      if (const auto colon = what.find(": "); colon != std::string::npos) what.erase(0, colon + 2);
+    }
+    const std::string named = "key '" + key + "': ";
+    if (what.rfind(named, 0) == 0) what.erase(0, named.size());
     throw io::ConfigError(where.str() + ": key '" + key + "': " + what);
   };
 

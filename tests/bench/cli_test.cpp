@@ -150,6 +150,18 @@ TEST_F(Cli, TopLevelHelpDocumentsTheDataFolder) {
   EXPECT_NE(o.out.find("list "), std::string::npos) << o.out;
 }
 
+TEST_F(Cli, AMistypedKeyInASweepFileIsNamedOnceAtItsLine) {
+  std::ofstream(dir_ / "bad.yaml") << "name: bad\nscenario: default\naxes:\n  - grid:\n"
+                                      "      object.frction: [0.3]\n";
+  const Output o = fingerbench("sweep bad.yaml --dry-run");
+  EXPECT_EQ(o.exit_code, 1);
+  EXPECT_NE(o.err.find("bad.yaml:5:"), std::string::npos) << o.err;
+  EXPECT_NE(o.err.find("key 'object.frction': unknown key"), std::string::npos) << o.err;
+  EXPECT_EQ(o.err.find("--set"), std::string::npos) << o.err;
+  const auto first = o.err.find("'object.frction'");
+  EXPECT_EQ(o.err.find("'object.frction'", first + 1), std::string::npos) << o.err;
+}
+
 TEST_F(Cli, AMistypedObjectKeyIsNamedWholeAsTyped) {
   const Output o = fingerbench("run --scenario paper-cylinder --set object.frction=0.3 --out t");
   EXPECT_EQ(o.exit_code, 1);
