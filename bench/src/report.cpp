@@ -367,8 +367,8 @@ constexpr const char* kFigureIntro =
     "The layout of the paper's Figure 6 for a few trials: motor counts against time at the top, "
     "each finger's maximum pressure in the middle with its readjustment (dashed) and safety "
     "(dotted) thresholds, readjustments (triangles) and the stop (red cross), and below the "
-    "object's displacement relative to the fingertips' centroid from the task's start (drawn for "
-    "re-run trials: a series stored by the sweep keeps no fingertip positions). Chosen in plan "
+    "object's displacement relative to the fingertips' centroid from the task's start (not drawn "
+    "for series stored before results schema 4, which kept no fingertip positions). Chosen in plan "
     "order: the first stop of each policy, then the first completed trial, then the first drop "
     "(or the trials given with `--figure-trial`).";
 

@@ -195,7 +195,9 @@ std::optional<sim::TrialResult> stored_trial(const Database& db, std::int64_t tr
     Statement s(db,
                 "SELECT time_s, phase, counts_f1, counts_f2, counts_f3, counts_spread, "
                 "max_pressure_kpa_f1, max_pressure_kpa_f2, max_pressure_kpa_f3, x_m, y_m, z_m, "
-                "qw, qx, qy, qz FROM trial_series WHERE trial_index = ? ORDER BY sample");
+                "qw, qx, qy, qz, tip1_x_m, tip1_y_m, tip1_z_m, tip2_x_m, tip2_y_m, tip2_z_m, "
+                "tip3_x_m, tip3_y_m, tip3_z_m FROM trial_series WHERE trial_index = ? "
+                "ORDER BY sample");
     s.bind(1, trial_index);
     while (s.step()) {
       sim::SeriesSample x;
@@ -207,9 +209,16 @@ std::optional<sim::TrialResult> stored_trial(const Database& db, std::int64_t tr
         x.max_pressure_kpa[f] = s.real(6 + static_cast<int>(f));
       for (std::size_t i = 0; i < x.object_pose.size(); ++i)
         x.object_pose[i] = s.real(9 + static_cast<int>(i));
+      // NULL (a sample stored before schema 4) reads NaN, which series.csv writes as empty.
+      for (std::size_t f = 0; f < core::kFingerCount; ++f) {
+        for (std::size_t k = 0; k < 3; ++k) {
+          const int column = 16 + static_cast<int>(3 * f + k);
+          x.fingertip_m[f][k] =
+              s.is_null(column) ? std::numeric_limits<double>::quiet_NaN() : s.real(column);
+        }
+      }
       // Not stored: NaN, which series.csv writes as empty cells.
       x.inner_mass_in_object_m.fill(std::numeric_limits<double>::quiet_NaN());
-      for (auto& tip : x.fingertip_m) tip.fill(std::numeric_limits<double>::quiet_NaN());
       r.series.push_back(std::move(x));
     }
   }

@@ -91,6 +91,8 @@ CREATE TABLE trial_series (
   counts_f1 INTEGER, counts_f2 INTEGER, counts_f3 INTEGER, counts_spread INTEGER,
   max_pressure_kpa_f1 REAL, max_pressure_kpa_f2 REAL, max_pressure_kpa_f3 REAL,
   x_m REAL, y_m REAL, z_m REAL, qw REAL, qx REAL, qy REAL, qz REAL,
+  tip1_x_m REAL, tip1_y_m REAL, tip1_z_m REAL, tip2_x_m REAL, tip2_y_m REAL, tip2_z_m REAL,
+  tip3_x_m REAL, tip3_y_m REAL, tip3_z_m REAL,
   PRIMARY KEY (trial_index, sample)
 ) WITHOUT ROWID;
 CREATE TABLE trial_events (
@@ -128,6 +130,21 @@ UPDATE meta SET value = '2' WHERE key = 'schema_version';
 constexpr const char* kUpgradeTo3 = R"sql(
 ALTER TABLE experiments ADD COLUMN fake_trials INTEGER;
 UPDATE meta SET value = '3' WHERE key = 'schema_version';
+)sql";
+
+// Version 3 -> 4: each fingertip's position in the series (the Figure-6 displacement panel of a
+// stored trial). Older samples read NULL.
+constexpr const char* kUpgradeTo4 = R"sql(
+ALTER TABLE trial_series ADD COLUMN tip1_x_m REAL;
+ALTER TABLE trial_series ADD COLUMN tip1_y_m REAL;
+ALTER TABLE trial_series ADD COLUMN tip1_z_m REAL;
+ALTER TABLE trial_series ADD COLUMN tip2_x_m REAL;
+ALTER TABLE trial_series ADD COLUMN tip2_y_m REAL;
+ALTER TABLE trial_series ADD COLUMN tip2_z_m REAL;
+ALTER TABLE trial_series ADD COLUMN tip3_x_m REAL;
+ALTER TABLE trial_series ADD COLUMN tip3_y_m REAL;
+ALTER TABLE trial_series ADD COLUMN tip3_z_m REAL;
+UPDATE meta SET value = '4' WHERE key = 'schema_version';
 )sql";
 
 void configure_connection(Database& db) {
@@ -288,6 +305,8 @@ void insert_trial(std::int64_t experiment_id, const TrialRecord& t,
     for (const auto v : s.counts) sample.add(static_cast<std::int64_t>(v));
     for (const double v : s.max_pressure_kpa) sample.add(v);
     for (const double v : s.object_pose) sample.add(v);
+    for (const auto& tip : s.fingertip_m)
+      for (const double v : tip) sample.add(v);
     series.run();
   }
   n = 0;
@@ -336,7 +355,8 @@ void upgrade_schema(Database& db) {
   }
   Transaction tx(db);
   if (version < 2) db.exec(kUpgradeTo2);
-  db.exec(kUpgradeTo3);
+  if (version < 3) db.exec(kUpgradeTo3);
+  db.exec(kUpgradeTo4);
   tx.commit();
 }
 
@@ -524,7 +544,9 @@ void ResultsStore::write_trials(std::int64_t experiment_id, std::span<const Tria
   Statement param(db_,
                   "INSERT INTO trial_params(trial_index, key, value, swept, position) "
                   "VALUES (?,?,?,?,?)");
-  Statement series(db_, "INSERT INTO trial_series VALUES (?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?)");
+  Statement series(db_,
+                   "INSERT INTO trial_series VALUES (?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,"
+                   "?,?,?,?,?,?,?,?,?)");
   Statement event(db_, "INSERT INTO trial_events VALUES (?,?,?,?,?,?,?,?,?,?,?,?)");
   for (const auto& t : trials) insert_trial(experiment_id, t, swept, trial, param, series, event);
   tx.commit();

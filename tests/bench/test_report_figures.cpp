@@ -167,3 +167,32 @@ TEST_F(ReportFigures, SwitchedOffOrTablesOnlyMeansNoFigures) {
   EXPECT_FALSE(fs::exists(dir_ / "tables" / "figures"));
   EXPECT_TRUE(fs::exists(dir_ / "tables" / "report.md"));
 }
+
+TEST_F(ReportFigures, StoredSeriesKeepEachFingertipsPosition) {
+  std::ofstream(dir_ / "s.yaml") << kSweep << "record_series: true\n";
+  const auto tip = [](std::size_t sample, std::size_t finger, std::size_t axis) {
+    return 0.001 * static_cast<double>(sample) - 0.25 * static_cast<double>(finger) +
+           0.125 * static_cast<double>(axis);
+  };
+  fb::SweepJob job;
+  job.sweep_file = dir_ / "s.yaml";
+  job.out = dir_ / "tips.sqlite";
+  fb::execute_sweep(job,
+                    [&](const sim::TrialRequest& r) {
+                      auto result = fb::fake_trial(r);
+                      for (std::size_t i = 0; i < result.series.size(); ++i)
+                        for (std::size_t f = 0; f < 3; ++f)
+                          for (std::size_t k = 0; k < 3; ++k)
+                            result.series[i].fingertip_m[f][k] = tip(i, f, k);
+                      return result;
+                    },
+                    {});
+  fb::Database db(job.out, fb::Database::Mode::ReadOnly);
+  const auto stored = fb::stored_trial(db, 0);
+  ASSERT_TRUE(stored.has_value());
+  ASSERT_FALSE(stored->series.empty());
+  for (std::size_t i = 0; i < stored->series.size(); ++i)
+    for (std::size_t f = 0; f < 3; ++f)
+      for (std::size_t k = 0; k < 3; ++k)
+        EXPECT_EQ(stored->series[i].fingertip_m[f][k], tip(i, f, k)) << i << " " << f << " " << k;
+}

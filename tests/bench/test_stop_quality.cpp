@@ -20,6 +20,7 @@
 #include "fingerbench/io/config.hpp"
 #include "fingerbench/sim/stop_quality.hpp"
 #include "fingerbench/sim/trial.hpp"
+#include "schema_v1.hpp"
 
 namespace fb = fingerbench::bench;
 namespace fs = std::filesystem;
@@ -277,24 +278,16 @@ TEST_F(StopQuality, Version1DatabaseIsUpgradedAndResumesMergesAndReruns) {
   auto first = job(sweep, "v1.sqlite", 1);
   first.run.shard = fb::parse_shard("1/2");
   run_fake(first);
-  {  // Turn it into a version-1 database: drop what versions 2 and 3 added.
+  {  // Turn it into a version-1 database.
     fb::Database db(dir_ / "v1.sqlite", fb::Database::Mode::ReadWrite);
-    for (const char* c : {"stop_evaluated", "stop_justified", "stop_rule", "counterfactual_policy",
-                          "counterfactual_outcome", "counterfactual_slip_mm",
-                          "counterfactual_contact_breaks", "counterfactual_wall_s", "stop_note"}) {
-      db.exec(std::string("ALTER TABLE trials DROP COLUMN ") + c);
-    }
-    db.exec("ALTER TABLE trial_params DROP COLUMN position");
-    db.exec("ALTER TABLE experiments DROP COLUMN fake_trials");
-    db.exec("DELETE FROM meta WHERE key = 'trials'");
-    db.exec("UPDATE meta SET value = '1' WHERE key = 'schema_version'");
+    fingerbench::testing::downgrade_to_schema_1(db);
   }
   // Resume the other half into it: the open upgrades it, the new rows have their evaluation.
   auto resume = job(sweep, "v1.sqlite", 2);
   resume.resume = true;
   const auto r = run_fake(resume);
   EXPECT_EQ(r.stats.already_stored, r.stats.ran);  // shard 1/2 was stored, 2/2 runs now
-  EXPECT_EQ(count("v1.sqlite", "SELECT value FROM meta WHERE key = 'schema_version'"), 3);
+  EXPECT_EQ(count("v1.sqlite", "SELECT value FROM meta WHERE key = 'schema_version'"), 4);
   EXPECT_EQ(count("v1.sqlite",
                   "SELECT count(*) FROM trials WHERE trial_index % 2 = 0 AND stop_evaluated IS "
                   "NOT NULL"),

@@ -25,6 +25,7 @@
 #include "fingerbench/bench/subprocess.hpp"
 #include "fingerbench/bench/sweep_runner.hpp"
 #include "fingerbench/bench/writer_lock.hpp"
+#include "schema_v1.hpp"
 #include "test_dir.hpp"
 
 namespace fb = fingerbench::bench;
@@ -321,16 +322,9 @@ TEST_F(StoreWriters, MergeRefusesTrialsThatDisagreeNamingBothFilesAndTheTrial) {
 TEST_F(StoreWriters, ARefusedResumeLeavesAnOldSchemaAlone) {
   run(job("v1.sqlite"));
   const auto db = dir_ / "v1.sqlite";
-  {  // back to schema version 1: the columns versions 2 and 3 added, gone
+  {  // back to schema version 1
     fb::Database d(db, fb::Database::Mode::ReadWrite);
-    for (const char* c : {"stop_evaluated", "stop_justified", "stop_rule", "counterfactual_policy",
-                          "counterfactual_outcome", "counterfactual_slip_mm",
-                          "counterfactual_contact_breaks", "counterfactual_wall_s", "stop_note"})
-      d.exec(std::string("ALTER TABLE trials DROP COLUMN ") + c);
-    d.exec("ALTER TABLE trial_params DROP COLUMN position");
-    d.exec("ALTER TABLE experiments DROP COLUMN fake_trials");
-    d.exec("DELETE FROM meta WHERE key = 'trials'");
-    d.exec("UPDATE meta SET value = '1' WHERE key = 'schema_version'");
+    fingerbench::testing::downgrade_to_schema_1(d);
   }
   const auto before = dump(db);
   auto other = job("v1.sqlite");
@@ -345,7 +339,7 @@ TEST_F(StoreWriters, ARefusedResumeLeavesAnOldSchemaAlone) {
   auto real = job("v1.sqlite", false);
   real.resume = true;
   EXPECT_EQ(run(real).stats.already_stored, static_cast<std::size_t>(kTrials));
-  EXPECT_EQ(scalar_text(db, "SELECT value FROM meta WHERE key = 'schema_version'"), "3");
+  EXPECT_EQ(scalar_text(db, "SELECT value FROM meta WHERE key = 'schema_version'"), "4");
 }
 
 TEST_F(StoreWriters, WhatAKilledWriterLeftIsRemovedByTheNextOne) {

@@ -25,7 +25,7 @@ namespace fingerbench::bench {
 // 3: experiments.fake_trials and meta 'trials' ("real" or "fake").
 // Opening an older database upgrades it in place (ALTER TABLE ADD COLUMN; old rows read NULL
 // there; a database without meta 'trials' holds real trials).
-inline constexpr int kSchemaVersion = 3;
+inline constexpr int kSchemaVersion = 4;
 
 // What identifies the sweep a database belongs to; shards and resumed runs of one sweep share it.
 struct PlanIdentity {
