@@ -586,7 +586,8 @@ ReportDocument report_document(const ReportData& d, const std::vector<Plot>& plo
     doc.paragraph(kFigureIntro);
     for (const auto& f : figures) {
       doc.subsection(f.title);
-      doc.image(f.file, f.title, f.caption);
+      doc.image(f.file, f.title, f.caption, f.replay,
+                f.replay.empty() ? std::string() : "Open the 3-D replay");
     }
   }
   doc.section("Runs (provenance)");

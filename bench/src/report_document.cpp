@@ -72,10 +72,13 @@ void ReportDocument::table(std::vector<std::string> header,
   b.text_columns = std::move(text_columns);
   blocks.push_back(std::move(b));
 }
-void ReportDocument::image(std::string file, std::string alt, std::string caption) {
+void ReportDocument::image(std::string file, std::string alt, std::string caption, std::string link,
+                           std::string link_text) {
   ReportBlock b = block(Kind::Image, std::move(alt));
   b.file = std::move(file);
   b.caption = std::move(caption);
+  b.link = std::move(link);
+  b.link_text = std::move(link_text);
   blocks.push_back(std::move(b));
 }
 void ReportDocument::bullets(std::vector<std::string> items) {
@@ -124,6 +127,7 @@ std::string render_markdown(const ReportDocument& doc) {
       case Kind::Image:
         out << "\n![" << b.text << "](" << b.file << ")\n";
         if (!b.caption.empty()) out << "\n" << b.caption << "\n";
+        if (!b.link.empty()) out << "\n[" << b.link_text << "](" << b.link << ")\n";
         break;
       case Kind::Bullets:
         out << "\n";
@@ -176,8 +180,14 @@ std::string render_html(const ReportDocument& doc) {
       case Kind::Image:
         out << "<figure><img src=\"" << html_escape(b.file) << "\" alt=\"" << html_escape(b.text)
             << "\">";
-        if (!b.caption.empty())
-          out << "<figcaption>" << markdown_inline_html(b.caption) << "</figcaption>";
+        if (!b.caption.empty() || !b.link.empty()) {
+          out << "<figcaption>" << markdown_inline_html(b.caption);
+          if (!b.link.empty()) {
+            out << (b.caption.empty() ? "" : " ") << "<a href=\"" << html_escape(b.link) << "\">"
+                << html_escape(b.link_text) << "</a>";
+          }
+          out << "</figcaption>";
+        }
         out << "</figure>\n";
         break;
       case Kind::Bullets:

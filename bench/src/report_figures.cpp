@@ -349,8 +349,12 @@ std::vector<Figure> write_figures(const std::filesystem::path& db_path,
     }
     const auto folder = out_dir / "figures" / ("trial-" + std::to_string(index));
     std::filesystem::remove(folder / "figure.png");
+    std::filesystem::remove(folder /
+                            "replay.html");  // a page from an earlier report is not this one
     write_trial_folder(folder, *p.result);
     const std::string replay = write_figure_replay(folder);
+    if (std::filesystem::exists(folder / "replay.html"))
+      f.replay = "figures/trial-" + std::to_string(index) + "/replay.html";
     command.push_back(folder.string());
     f.file = "figures/trial-" + std::to_string(index) + "/figure.png";
     f.title = "Trial " + std::to_string(index) + ": " + p.stored.policy + ", " + p.stored.object +

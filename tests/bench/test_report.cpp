@@ -123,6 +123,21 @@ TEST(ReportDocument, InlineMarkdownBecomesEscapedHtml) {
   EXPECT_EQ(fb::markdown_inline_html("`**not bold**`"), "<code>**not bold**</code>");
 }
 
+TEST(ReportDocument, AnImageLinksToItsPageFromItsCaption) {
+  fb::ReportDocument doc;
+  doc.image("figures/trial-3/figure.png", "Trial 3", "Chosen `trial`.",
+            "figures/trial-3/replay.html", "Open the 3-D replay");
+  doc.image("plain.png", "Plain", "No page.");
+  const std::string md = fb::render_markdown(doc);
+  EXPECT_NE(md.find("[Open the 3-D replay](figures/trial-3/replay.html)"), std::string::npos) << md;
+  const std::string html = fb::render_html(doc);
+  EXPECT_NE(html.find("<figcaption>Chosen <code>trial</code>. <a "
+                      "href=\"figures/trial-3/replay.html\">Open the 3-D replay</a></figcaption>"),
+            std::string::npos)
+      << html;
+  EXPECT_NE(html.find("<figcaption>No page.</figcaption>"), std::string::npos) << html;
+}
+
 TEST(ReportDocument, LongTablesScrollInABoxOfTheirOwn) {
   fb::ReportDocument doc;
   doc.title = "t";

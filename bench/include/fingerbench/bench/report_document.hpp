@@ -14,6 +14,8 @@ struct ReportBlock {
   std::string text;     // heading, paragraph, or an image's title (its alt text)
   std::string file;     // Image: relative to the report
   std::string caption;  // Image, may be empty
+  std::string link;     // Image: a page to open from its caption (relative to the report), or empty
+  std::string link_text;
   std::vector<std::string> header;
   std::vector<std::vector<std::string>> rows;
   std::vector<std::string> text_columns;  // Table: columns aligned left
@@ -29,7 +31,8 @@ struct ReportDocument {
   void paragraph(std::string text);
   void table(std::vector<std::string> header, std::vector<std::vector<std::string>> rows,
              std::vector<std::string> text_columns = {"policy", "object"});
-  void image(std::string file, std::string alt, std::string caption = {});
+  void image(std::string file, std::string alt, std::string caption = {}, std::string link = {},
+             std::string link_text = {});
   void bullets(std::vector<std::string> items);
 };
 

@@ -58,6 +58,7 @@ struct Figure {
   std::string file;           // relative to the report directory: figures/trial-N/figure.png
   std::string title;          // "Trial 12: paper, tin, weak_contact_stop"
   std::string caption;        // why chosen, parameters, where the series came from
+  std::string replay;         // relative to the report: figures/trial-N/replay.html, or empty
   bool rerun_matches = true;  // false: the re-run ended differently from the stored outcome
 };
 
