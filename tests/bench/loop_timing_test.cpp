@@ -47,9 +47,13 @@ TEST(LoopTimingCli, SimJsonReportIsConsistent) {
   // One second at 30 Hz: 30 cycles unless the task ended first or periods were skipped.
   EXPECT_GE(cycles, 1u);
   EXPECT_LE(cycles, 30u);
-  // Each cycle steps the physics by one period (more after a miss): the simulated time covers
-  // at least cycles - 1 periods.
-  EXPECT_GE(j.at("sim_time_s").get<double>(), (static_cast<double>(cycles) - 1.0) / 30.0 - 1e-9);
+  // Each cycle steps the physics to its period counted from the trial's first wake-up (more after
+  // a miss): a trial of n cycles covers at least n - 1 periods, one fewer when that first
+  // wake-up itself came more than half a period late (a loaded machine), which shifts the count.
+  const auto trials = j.at("trials").get<std::size_t>();
+  EXPECT_GE(trials, 1u);
+  EXPECT_GE(j.at("sim_time_s").get<double>(),
+            (static_cast<double>(cycles) - 2.0 * static_cast<double>(trials)) / 30.0 - 1e-9);
   for (const char* row : {"period_jitter_us", "wake_latency_us", "physics_us", "read_us",
                           "decide_us", "command_us", "compute_us", "cycle_us", "slack_us"}) {
     SCOPED_TRACE(row);
