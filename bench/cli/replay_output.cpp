@@ -7,6 +7,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "fingerbench/bench/replay_file.hpp"
+
 namespace fingerbench::cli {
 namespace {
 
@@ -31,15 +33,7 @@ class TextEventPrinter final : public core::EventSink {
 class JsonEventPrinter final : public core::EventSink {
  public:
   void on_event(const Event& e) noexcept override {
-    const nlohmann::json j = {{"time_s", e.time_s},
-                              {"seq", e.seq},
-                              {"waypoint", e.waypoint},
-                              {"finger", e.finger},
-                              {"action", core::to_string(e.action)},
-                              {"reason", core::to_string(e.reason)},
-                              {"pressures_kpa", e.pressures_kpa},
-                              {"value", e.value}};
-    std::cout << nlohmann::json{{"event", j}}.dump() << '\n';
+    std::cout << nlohmann::json{{"event", bench::event_json(e)}}.dump() << '\n';
   }
 };
 

@@ -9,6 +9,17 @@
 #include "fingerbench/io/files.hpp"
 
 namespace fingerbench::bench {
+
+nlohmann::json event_json(const core::Event& e) {
+  return {{"time_s", e.time_s},
+          {"seq", e.seq},
+          {"waypoint", e.waypoint},
+          {"finger", e.finger},
+          {"action", core::to_string(e.action)},
+          {"reason", core::to_string(e.reason)},
+          {"pressures_kpa", e.pressures_kpa},
+          {"value", e.value}};
+}
 namespace {
 
 static_assert(std::endian::native == std::endian::little,
@@ -38,14 +49,7 @@ nlohmann::json events_json(const std::vector<core::Event>& events) {
     if (e.action == core::Action::Advance || e.action == core::Action::Accept ||
         e.action == core::Action::Skip)
       continue;
-    out.push_back({{"time_s", e.time_s},
-                   {"seq", e.seq},
-                   {"waypoint", e.waypoint},
-                   {"finger", e.finger},
-                   {"action", core::to_string(e.action)},
-                   {"reason", core::to_string(e.reason)},
-                   {"value", e.value},
-                   {"pressures_kpa", e.pressures_kpa}});
+    out.push_back(event_json(e));
   }
   return out;
 }

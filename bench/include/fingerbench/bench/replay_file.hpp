@@ -31,6 +31,10 @@ inline constexpr std::uint32_t kReplayFormatVersion = 1;
 // Throws std::invalid_argument when the trial has no replay.
 std::string encode_replay(const sim::TrialResult& result);
 
+// One decision as JSON (time_s, seq, waypoint, finger, action, reason, pressures_kpa, value): the
+// replay header's events and `replay --json`'s event lines.
+nlohmann::json event_json(const core::Event& e);
+
 struct ReplayFile {
   nlohmann::json header;
   std::string frames;  // the float32 array's bytes (frame_count * frame_size * 4)
